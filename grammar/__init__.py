@@ -1,0 +1,1 @@
+"""The plan language grammar (plan.lark), shipped as package data ``somass.grammar``."""
