@@ -1,0 +1,40 @@
+"""What the world shows a camera: oriented boxes with a material (DESIGN §6).
+
+The physics (``sim.world``) owns the truth; the renderer (``sim.render``)
+only ever sees a list of :class:`Solid` returned by ``World.solids()``.  That
+list is the whole contract between the two: every part cube, the hand, the
+fingers and fingertips, the hand marker, the sweeping edge, the regrasp table,
+the camera robot when in view.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from somass.lang.values import Transform
+
+#: Materials the renderer knows.  Wood is mid-grey with a large variance and
+#: grain; the cloth is dark and even; the hand is black with white fingertips
+#: and a brightly coloured marker (thesis §4.3, §4.5, §4.6).
+MATERIALS = ("wood", "hand", "finger", "fingertip", "marker", "edge", "regrasp", "robot", "white")
+
+# Corner order of a box: bit 0 → +x, bit 1 → +y, bit 2 → +z.
+_SIGNS = np.array([[(i >> 0) & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=float) * 2.0 - 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class Solid:
+    """An oriented box: centre pose, full size (mm), material, and who it belongs to."""
+
+    pose: Transform
+    size: tuple[float, float, float]
+    material: str
+    owner: str = ""
+
+    def corners(self) -> np.ndarray:
+        """The eight corners (8×3, mm, world frame); index bit 0 = +x, bit 1 = +y, bit 2 = +z."""
+        half = np.asarray(self.size, dtype=float) / 2.0
+        local = _SIGNS * half
+        m = self.pose.matrix
+        return local @ m[:3, :3].T + m[:3, 3]
