@@ -41,7 +41,11 @@ class Arm(Protocol):
     """The assembly robot (an AdeptOne: SCARA plus a wrist pitch, 5 DOF).
 
     A location's yaw is joint 4 (rotation about the vertical); the wrist pitch
-    turns the gripper for side grasps (``RY(±90)`` in a location).
+    turns the gripper for side grasps (``RY(±90)`` in a location).  The tool
+    point is midway between the fingertips.  The z axis is force-limited: a
+    descent is stopped when the held part (or the fingers) meet something
+    solid, and ``moving`` then turns False early (SOMASS's ``drop`` put-down,
+    docs/module-arguments.md).
     """
 
     speed: float  #: mm/s for translations (degrees/s scale with it)
@@ -97,9 +101,10 @@ class Gripper(Protocol):
 class Edge(Protocol):
     """The straight wooden edge SOMASS sweeps parts with (``zpatget``, figure 4-6).
 
-    It hangs from the hand, its length along the hand's y axis (so the hand's
-    yaw sets the edge's direction), and when lowered it pushes parts lying on
-    the table as the hand moves.
+    It hangs from the hand, its length along the hand's x axis (so the hand's
+    yaw sets the edge's direction), lower than one cube, and when lowered it
+    pushes the bottom layer of parts lying on the table as the hand moves
+    (docs/module-arguments.md, ``zpatget``).
     """
 
     length: float  #: mm
