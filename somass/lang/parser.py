@@ -1,0 +1,407 @@
+"""Parse plan text into the AST (DESIGN §4; thesis figure 4-5).
+
+Lark with ``parser="lalr"``, the basic lexer and ``propagate_positions``.  The
+grammar (``grammar/plan.lark``, shipped as package ``somass.grammar``) reads
+single lines; this module pairs ``IF/ELSE/END``, ``WHILE/END`` and
+``FOR/END`` into blocks.  The whole text is parsed in one go first (fast);
+only when that fails is it re-parsed line by line, so that several syntax
+errors are reported at once.  The tree is turned into frozen dataclasses
+after parsing, with an explicit depth limit, so a thousand-deep parenthesis
+is an error message rather than a ``RecursionError``.
+"""
+from __future__ import annotations
+
+import functools
+import math
+import re
+from dataclasses import dataclass
+from importlib import resources
+
+from lark import Lark, Token, Tree
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from somass.lang import ast
+from somass.lang.errors import Diagnostic, PlanError, Span
+from somass.lang.mistakes import KNOWN_MISTAKES
+
+#: Deepest expression nesting accepted (parentheses, unary signs, operator chains).
+MAX_DEPTH = 200
+
+#: Words the lexer reserves (they cannot be names).
+KEYWORDS = ("CALL", "SET", "IF", "THEN", "ELSE", "END", "WHILE", "DO", "FOR", "TO", "STEP", "AND", "OR", "NOT")
+
+
+@functools.cache
+def grammar_text() -> str:
+    """The grammar, read from the installed package data (works from a wheel as well as a checkout)."""
+    return (resources.files("somass.grammar") / "plan.lark").read_text(encoding="utf-8")
+
+
+@functools.cache
+def _lark() -> Lark:
+    return Lark(grammar_text(), parser="lalr", lexer="basic", propagate_positions=True,
+                start=["start", "line"], maybe_placeholders=True)
+
+
+# --- line items (before blocks are paired) -----------------------------------
+@dataclass(frozen=True)
+class _IfHead:
+    cond: ast.Cond
+    span: Span
+
+
+@dataclass(frozen=True)
+class _Else:
+    span: Span
+
+
+@dataclass(frozen=True)
+class _End:
+    span: Span
+
+
+@dataclass(frozen=True)
+class _WhileHead:
+    cond: ast.Cond
+    span: Span
+
+
+@dataclass(frozen=True)
+class _ForHead:
+    var: ast.Var
+    start: ast.Expr
+    stop: ast.Expr
+    step: ast.Expr | None
+    span: Span
+
+
+@dataclass(frozen=True)
+class _ProgramHead:
+    name: str
+    params: tuple[ast.Var, ...]
+    span: Span
+
+
+@dataclass(frozen=True)
+class _EndProgram:
+    span: Span
+
+
+class _Bad(Exception):
+    """A problem found while building the AST of one line."""
+
+    def __init__(self, span: Span, message: str):
+        super().__init__(message)
+        self.span, self.message = span, message
+
+
+# --- tree → AST ----------------------------------------------------------------
+class _Builder:
+    """Turns lark trees into AST nodes.  Unknown rules fail loudly (DESIGN §4)."""
+
+    def __init__(self, line_offset: int = 0):
+        self.off = line_offset
+
+    def span(self, node) -> Span:
+        if isinstance(node, Token):
+            return Span(node.line + self.off, node.column, node.end_line + self.off, node.end_column)
+        m = node.meta
+        if getattr(m, "empty", True):
+            return Span(self.off + 1, 1, self.off + 1, 1)
+        return Span(m.line + self.off, m.column, m.end_line + self.off, m.end_column)
+
+    def line(self, tree: Tree):
+        if tree.data != "line":
+            raise AssertionError(f"unexpected node {tree.data!r}")
+        if not tree.children or tree.children[0] is None:
+            return None
+        return self.stmt(tree.children[0])
+
+    def stmt(self, t: Tree):
+        k = t.data
+        sp = self.span(t)
+        c = t.children
+        if k == "call":
+            args = self.args(c[1]) if c[1] is not None else ()
+            return ast.Call(str(c[0]), args, sp, self.span(c[0]))
+        if k in ("assign", "set"):
+            return ast.Assign(ast.Var(str(c[0]), self.span(c[0])), self.expr(c[1], 0), sp, set=(k == "set"))
+        if k == "if_head":
+            return _IfHead(self.expr(c[0], 0), sp)
+        if k == "while_head":
+            return _WhileHead(self.expr(c[0], 0), sp)
+        if k == "else_line":
+            return _Else(sp)
+        if k == "end_line":
+            return _End(sp)
+        if k == "for_head":
+            step = self.expr(c[3], 0) if c[3] is not None else None
+            return _ForHead(ast.Var(str(c[0]), self.span(c[0])), self.expr(c[1], 0), self.expr(c[2], 0), step, sp)
+        if k == "program":
+            params: tuple[ast.Var, ...] = ()
+            if c[1] is not None:
+                params = tuple(ast.Var(str(p), self.span(p)) for p in c[1].children)
+            return _ProgramHead(str(c[0]), params, sp)
+        if k == "end_program":
+            return _EndProgram(sp)
+        raise AssertionError(f"unknown statement node {k!r}")
+
+    def args(self, t: Tree) -> tuple[ast.Expr, ...]:
+        if t.data != "args":
+            raise AssertionError(f"unexpected node {t.data!r}")
+        return tuple(self.expr(a, 1) for a in t.children)
+
+    _BIN = {"compose": ":", "add": "+", "sub": "-", "mul": "*", "div": "/"}
+
+    def expr(self, t, depth: int):
+        if depth > MAX_DEPTH:
+            raise _Bad(self.span(t), f"expression nested too deeply (more than {MAX_DEPTH} levels)")
+        if isinstance(t, Token):
+            raise AssertionError(f"unexpected token {t.type}")
+        k, c, sp = t.data, t.children, self.span(t)
+        if k == "number":
+            v = float(c[0])
+            if not math.isfinite(v):
+                raise _Bad(sp, f"number {str(c[0])!r} is too large")
+            return ast.Num(v, sp)
+        if k == "var":
+            return ast.Var(str(c[0]), sp)
+        if k == "func":
+            args = tuple(self.expr(a, depth + 1) for a in c[1].children) if c[1] is not None else ()
+            return ast.Func(str(c[0]), args, sp, self.span(c[0]))
+        if k in self._BIN:
+            return ast.BinOp(self._BIN[k], self.expr(c[0], depth + 1), self.expr(c[1], depth + 1), sp)
+        if k in ("neg", "pos"):
+            return ast.Unary("-" if k == "neg" else "+", self.expr(c[0], depth + 1), sp)
+        if k == "compare":
+            return ast.Compare(str(c[1]), self.expr(c[0], depth + 1), self.expr(c[2], depth + 1), sp)
+        if k in ("and_", "or_"):
+            return ast.BoolOp(k[:-1].upper(), self.expr(c[0], depth + 1), self.expr(c[1], depth + 1), sp)
+        if k == "not_":
+            return ast.Not(self.expr(c[0], depth + 1), sp)
+        raise AssertionError(f"unknown expression node {k!r}")
+
+
+# --- syntax error messages -------------------------------------------------------
+def _describe(tok: Token) -> str:
+    if tok.type == "$END" or not tok:
+        return "end of line"
+    if tok.type == "_NL":
+        return "end of line"
+    if tok.type == "NAME":
+        return f"name '{tok}'"
+    if tok.type == "NUMBER":
+        return f"number {tok}"
+    if tok.type.upper() in KEYWORDS or tok.type in ("__ANON_0",):
+        return f"keyword '{tok}'"
+    return f"'{tok}'"
+
+
+def _expected(names) -> str:
+    lark = _lark()
+    shown = []
+    for n in sorted(names):
+        if n == "_NL" or n == "$END":
+            shown.append("end of line")
+            continue
+        if n == "NAME":
+            shown.append("a name")
+            continue
+        if n == "NUMBER":
+            shown.append("a number")
+            continue
+        try:
+            term = lark.get_terminal(n)
+        except KeyError:
+            shown.append(n)
+            continue
+        shown.append(f"'{term.pattern.value}'" if term.pattern.type == "str" else n.lower())
+    uniq = sorted(set(shown))
+    if len(uniq) > 6:
+        return ", ".join(uniq[:6]) + ", …"
+    return ", ".join(uniq)
+
+
+@functools.cache
+def _keyword_types() -> frozenset[str]:
+    return frozenset(t.name for t in _lark().terminals
+                     if t.pattern.type == "str" and t.pattern.value.upper().lstrip(".") in KEYWORDS)
+
+
+def _syntax_message(e: UnexpectedInput) -> tuple[int, int, int, str]:
+    """(line, col, width, message) of a syntax error in a single-line parse."""
+    if isinstance(e, UnexpectedCharacters):
+        ch = e.char
+        if ch in "'\"":
+            msg = "strings are not part of the plan language"
+        elif ch == "=" :
+            msg = "unexpected '='"
+        else:
+            msg = f"unexpected character {ch!r}"
+        return e.line, e.column, 1, msg
+    if isinstance(e, UnexpectedEOF):
+        return 1, 1, 1, "unexpected end of line"
+    assert isinstance(e, UnexpectedToken)
+    tok = e.token
+    line = tok.line if tok.line is not None else 1
+    col = tok.column if tok.column is not None else 1
+    width = max(1, len(str(tok))) if tok.type not in ("_NL", "$END") else 1
+    if tok.type in _keyword_types() and "NAME" in e.expected:
+        return line, col, width, f"'{tok}' is a reserved word and cannot be used as a name"
+    label = e.match_examples(lambda s: _lark().parse(s, start="line"), _examples(),
+                             token_type_match_fallback=True, use_accepts=True)
+    if label:
+        return line, col, width, label
+    return line, col, width, f"unexpected {_describe(tok)}; expected {_expected(e.expected)}"
+
+
+@functools.cache
+def _examples() -> dict[str, list[str]]:
+    return {msg: [ex + "\n" for ex in exs] for msg, exs in KNOWN_MISTAKES}
+
+
+# --- the entry point ---------------------------------------------------------------
+_RESERVED_TARGET = re.compile(r"^\s*(SET\s+)?([A-Za-z_]\w*)\s*=(?!=)", re.IGNORECASE)
+
+
+def _paren_depth(src: str) -> int:
+    depth = deepest = 0
+    for ch in src.split(";", 1)[0]:
+        if ch == "(":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch == ")":
+            depth -= 1
+    return deepest
+
+
+def split_lines(text: str) -> list[str]:
+    """The plan's physical lines: CRLF and lone CR read as newlines, a missing final newline is fine."""
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
+    lines = text.split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()
+    return lines
+
+
+def parse(text: str, path: str = "<plan>") -> ast.Program:
+    """Parse a whole plan.  Raises :class:`PlanError` carrying every syntax and block error found."""
+    lines = split_lines(text)
+    diags: list[Diagnostic] = []
+
+    def diag(span: Span, msg: str) -> None:
+        src = lines[span.line - 1] if 0 < span.line <= len(lines) else ""
+        diags.append(Diagnostic(path, span, msg, src))
+
+    items: list = []
+    work = list(lines)  # what is handed to lark: a line nested too deeply is reported and left out
+    for i, src in enumerate(lines, start=1):
+        if src.count("(") > MAX_DEPTH and _paren_depth(src) > MAX_DEPTH:
+            diag(Span.at(i, 1, len(src)), f"parentheses nested too deeply (more than {MAX_DEPTH} levels)")
+            work[i - 1] = ""
+    body_text = "\n".join(work) + "\n"
+    try:
+        tree = _lark().parse(body_text, start="start")
+    except UnexpectedInput:
+        tree = None
+    if tree is not None:
+        b = _Builder(0)
+        for lt in tree.children:
+            try:
+                item = b.line(lt)
+            except _Bad as bad:
+                diag(bad.span, bad.message)
+                continue
+            if item is not None:
+                items.append(item)
+    else:
+        for i, src in enumerate(work, start=1):
+            reserved = _RESERVED_TARGET.match(src)
+            if reserved and reserved.group(2).upper() in KEYWORDS:
+                word = reserved.group(2)
+                diag(Span.at(i, reserved.start(2) + 1, len(word)),
+                     f"'{word}' is a reserved word and cannot be used as a name")
+                continue
+            try:
+                lt = _lark().parse(src + "\n", start="line")
+            except UnexpectedInput as e:
+                ln, col, width, msg = _syntax_message(e)
+                diag(Span.at(i + ln - 1, col, width), msg)
+                continue
+            try:
+                item = _Builder(i - 1).line(lt)
+            except _Bad as bad:
+                diag(bad.span, bad.message)
+                continue
+            if item is not None:
+                items.append(item)
+    program = _blocks(items, lines, path, diag)
+    if diags:
+        diags.sort(key=lambda d: (d.span.line, d.span.col))
+        raise PlanError(diags)
+    return program
+
+
+def _blocks(items: list, lines: list[str], path: str, diag) -> ast.Program:
+    """Pair block openers with END; check the header comes first and ``.END`` comes last."""
+    name: str | None = None
+    params: tuple[ast.Var, ...] = ()
+    end: Span | None = None
+    # Each frame: (opener item, statements so far, else-statements or None)
+    stack: list[list] = [[None, [], None]]
+    seen_stmt = False
+    for it in items:
+        if end is not None and not isinstance(it, _EndProgram):
+            diag(it.span, f"'.END' must come last, but this line follows it (line {end.line})")
+            continue
+        if isinstance(it, _ProgramHead):
+            if seen_stmt or name is not None:
+                diag(it.span, "'.PROGRAM' must be the first statement of the plan")
+            else:
+                name, params = it.name, it.params
+            continue
+        seen_stmt = True
+        frame = stack[-1]
+        target = frame[2] if frame[2] is not None else frame[1]
+        if isinstance(it, _EndProgram):
+            if end is not None:
+                diag(it.span, f"a second '.END' (the first is on line {end.line})")
+                continue
+            while len(stack) > 1:
+                opener = stack.pop()[0]
+                diag(opener.span, f"{_opener_word(opener)} is never closed with END before '.END' (line {it.span.line})")
+            end = it.span
+        elif isinstance(it, (_IfHead, _WhileHead, _ForHead)):
+            stack.append([it, [], None])
+        elif isinstance(it, _Else):
+            if not isinstance(frame[0], _IfHead):
+                diag(it.span, "ELSE without a matching IF")
+            elif frame[2] is not None:
+                diag(it.span, "a second ELSE in the same IF")
+            else:
+                frame[2] = []
+        elif isinstance(it, _End):
+            if len(stack) == 1:
+                diag(it.span, "END without a matching IF, WHILE or FOR")
+                continue
+            opener, body, orelse = stack.pop()
+            sp = Span(opener.span.line, opener.span.col, it.span.end_line, it.span.end_col)
+            if isinstance(opener, _IfHead):
+                node = ast.If(opener.cond, tuple(body), tuple(orelse or ()), sp)
+            elif isinstance(opener, _WhileHead):
+                node = ast.While(opener.cond, tuple(body), sp)
+            else:
+                node = ast.For(opener.var, opener.start, opener.stop, opener.step, tuple(body), sp)
+            top = stack[-1]
+            (top[2] if top[2] is not None else top[1]).append(node)
+        else:
+            target.append(it)
+    while len(stack) > 1:
+        opener = stack.pop()[0]
+        diag(opener.span, f"{_opener_word(opener)} is never closed with END")
+    n = max(len(lines), 1)
+    return ast.Program(name, params, tuple(stack[0][1]), Span(1, 1, n, 1), path, end)
+
+
+def _opener_word(it) -> str:
+    return {"_IfHead": "IF", "_WhileHead": "WHILE", "_ForHead": "FOR"}[type(it).__name__]
