@@ -1,0 +1,344 @@
+"""The renderer: what a camera sees of the cell (thesis §4.3, §4.5, §4.6, §8.2; DESIGN §6).
+
+The scene is a black cloth under a white lamp, unpainted wooden parts, and a
+black hand with white fingertips and a brightly coloured marker (§4.3, §4.5).
+It must look the way the thesis's images did, because the visual routines
+depend on it: the histogram of a view of a part "is composed of three
+distributions; from the part, which has low peak and large variance, from the
+background which has high peak and small variance and from the shadow which is
+darker than the background" (§4.6, figure 4-13, §8.2).
+
+How a frame is made, cheapest first (most of it is cached):
+
+1. the cloth background (lamp fall-off over the table plane, a faint weave),
+   cached per camera pose;
+2. cast shadows: every box projected onto the table from the lamp, filled
+   darker than the cloth (shadows fall on the table only, not on other parts);
+3. the solids' faces, back-faces culled, faces shared by touching cubes of one
+   part dropped, and the rest filled in depth order (painter's algorithm per
+   face) with Lambert shading from the lamp, anti-aliased (8-bit only);
+4. wood grain added where wood was drawn (a seeded streaky texture, fixed to
+   the sensor, modulated per part by a seeded tone);
+5. the sensor: vignetting and automatic gain (one multiply), then noise from a
+   seeded bank cropped at a seeded offset per frame.
+
+Every random number comes from the generator given to :class:`Renderer`, so a
+camera built from the same seed produces the same bytes frame after frame.
+"""
+from __future__ import annotations
+
+import math
+import zlib
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from sim.camera import NEAR, PinholeCamera
+
+#: Albedo of each material, BGR 0–255 (what a face squarely facing the lamp at
+#: the reference distance reflects).  Wood is a pale natural hardwood; the
+#: cloth is black; the hand black, the fingertips white and the marker a
+#: saturated green, which the spectrum classification of §4.5 separates from
+#: wood (reddish) and cloth (dark) alike.
+ALBEDO: dict[str, tuple[int, int, int]] = {
+    "wood": (125, 170, 210),
+    "hand": (30, 30, 32),
+    "finger": (38, 38, 40),
+    "fingertip": (245, 245, 245),
+    "marker": (50, 215, 35),
+    "edge": (95, 85, 75),
+    "regrasp": (120, 120, 125),
+    "robot": (150, 155, 160),
+    "white": (245, 245, 245),
+}
+CLOTH = (44, 42, 42)
+WALL = (25, 25, 25)          # what a ray that misses the table sees (the room, far and dim)
+
+# A box's corners (sim.solid.Solid.corners order: bit 0 +x, bit 1 +y, bit 2 +z) and faces.
+_SIGNS = np.array([[(i >> 0) & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=float) * 2.0 - 1.0
+_FACES = np.array([[0, 2, 6, 4], [1, 5, 7, 3], [0, 4, 5, 1], [2, 3, 7, 6], [0, 1, 3, 2], [4, 6, 7, 5]])
+_FACE_AXIS = np.array([0, 0, 1, 1, 2, 2])
+_FACE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
+_SHIFT = 4                    # fixed-point bits for sub-pixel polygon vertices
+_ONE = float(1 << _SHIFT)
+
+
+def grey(bgr) -> float:
+    """The luminance a grey camera reads for a BGR value (ITU-R 601 weights)."""
+    b, g, r = bgr
+    return 0.114 * b + 0.587 * g + 0.299 * r
+
+
+@dataclass(frozen=True)
+class Lamp:
+    """The white lamp over the cell (§4.3): a point source with an ambient share.
+
+    Radiance of a surface = albedo × (ambient + diffuse × cos θ × (h / r)²),
+    where h is the lamp's height above the table; a shadow gets the ambient
+    share only, so it is darker than the lit cloth (§4.6).
+    """
+
+    position: tuple[float, float, float] = (0.0, 300.0, 1500.0)
+    ambient: float = 0.45
+    diffuse: float = 0.55
+
+    def light(self, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
+        """The lighting factor (albedo multiplier) at world *points* with unit *normals* (both N×3)."""
+        lamp = np.asarray(self.position, dtype=float)
+        d = lamp - points
+        r = np.linalg.norm(d, axis=-1)
+        cos = np.einsum("ij,ij->i", d, normals) / np.maximum(r, 1e-9)
+        fall = (lamp[2] / np.maximum(r, 1e-9)) ** 2
+        return self.ambient + self.diffuse * np.clip(cos, 0.0, None) * fall
+
+    def shadow_of(self, points: np.ndarray) -> np.ndarray:
+        """Where the lamp casts world *points* (N×3, below the lamp) onto the table plane z = 0."""
+        lamp = np.asarray(self.position, dtype=float)
+        z = np.minimum(points[:, 2], lamp[2] - 1.0)
+        t = lamp[2] / (lamp[2] - z)
+        out = lamp + (points - lamp) * t[:, None]
+        out[:, 2] = 0.0
+        return out
+
+
+@dataclass(frozen=True)
+class Sensor:
+    """The CCD camera with automatic gain control (the Sony DXC-101P of §4.3).
+
+    ``noise``: sd of the sensor noise in grey levels; ``vignetting``: the
+    fraction of light lost at the image corners; ``agc_target``: the mean
+    grey level the automatic gain steers to, within ``gain`` limits, with time
+    constant ``agc_tau`` seconds; ``grain``: sd of the wood grain (grey
+    levels); ``weave``: sd of the cloth's texture; ``tone``: the ± spread of a
+    part's wood tone.
+    """
+
+    noise: float = 2.0
+    vignetting: float = 0.22
+    agc_target: float = 48.0
+    gain: tuple[float, float] = (0.7, 1.6)
+    agc_tau: float = 0.3
+    grain: float = 16.0
+    weave: float = 1.2
+    tone: float = 0.12
+
+
+class Renderer:
+    """Renders solids for one camera device, with its own seeded sensor state.
+
+    One renderer per camera: the automatic gain is a state that evolves with
+    the frames it sees, and the noise is drawn frame after frame from its own
+    generator.  Sizes are fixed at construction (the sensor's size).
+    """
+
+    PAD = 64  # the noise bank is this much larger than the frame; offsets are drawn in [0, PAD)
+
+    def __init__(self, size: tuple[int, int], lamp: Lamp, sensor: Sensor, rng: np.random.Generator, seed: int = 0):
+        self.size = (int(size[0]), int(size[1]))
+        self.lamp = lamp
+        self.sensor = sensor
+        self._rng = rng
+        self._seed = int(seed)
+        w, h = self.size
+        p = self.PAD
+        noise = np.rint(rng.normal(0.0, sensor.noise, (h + p, w + p, 3))).astype(np.int16)
+        self._noise_pos = {3: np.clip(noise, 0, 255).astype(np.uint8), 1: None}
+        self._noise_neg = {3: np.clip(-noise, 0, 255).astype(np.uint8), 1: None}
+        self._noise_pos[1] = np.ascontiguousarray(self._noise_pos[3][:, :, 0])
+        self._noise_neg[1] = np.ascontiguousarray(self._noise_neg[3][:, :, 0])
+        # streaky wood grain: noise smeared along rows, plus a little fine texture
+        g = rng.normal(0.0, 1.0, (h, w)).astype(np.float32)
+        streaks = cv2.GaussianBlur(g, (0, 0), sigmaX=12.0, sigmaY=0.7)
+        g = streaks / max(float(streaks.std()), 1e-6) + 0.4 * g
+        g *= sensor.grain / max(float(g.std()), 1e-6)
+        gi = np.rint(g).astype(np.int16)
+        self._grain_pos = {1: np.clip(gi, 0, 255).astype(np.uint8)}
+        self._grain_neg = {1: np.clip(-gi, 0, 255).astype(np.uint8)}
+        self._grain_pos[3] = cv2.merge([self._grain_pos[1]] * 3)
+        self._grain_neg[3] = cv2.merge([self._grain_neg[1]] * 3)
+        self._weave = rng.normal(0.0, sensor.weave, (h, w)).astype(np.float32)
+        yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+        r2 = ((xx - (w - 1) / 2) ** 2 + (yy - (h - 1) / 2) ** 2) / (((w - 1) / 2) ** 2 + ((h - 1) / 2) ** 2)
+        vig = np.clip(255.0 * (1.0 - sensor.vignetting * r2), 0, 255).astype(np.uint8)
+        self._vig = {1: vig, 3: cv2.merge([vig] * 3)}
+        self._mask = np.zeros((h, w), np.uint8)
+        self._bg_key: tuple | None = None
+        self._bg: dict[int, np.ndarray] = {}
+        self._tones: dict[str, float] = {}
+        self.gain: float | None = None
+        self.frames = 0
+
+    # --- caches -------------------------------------------------------------
+    def _tone(self, owner: str) -> float:
+        """A part's own wood tone, fixed per seed and owner (no two parts are the same piece of wood)."""
+        t = self._tones.get(owner)
+        if t is None:
+            u = zlib.crc32(f"{self._seed}/{owner}".encode()) / 0xFFFFFFFF
+            t = 1.0 + self.sensor.tone * (2.0 * u - 1.0)
+            self._tones[owner] = t
+        return t
+
+    def _background(self, camera: PinholeCamera, channels: int) -> np.ndarray:
+        """The lit cloth as this camera sees it (full frame), cached per pose."""
+        key = (camera.pose.matrix.tobytes(), camera.focal, camera.centre)
+        if key != self._bg_key:
+            self._bg_key, self._bg = key, {}
+        bg = self._bg.get(channels)
+        if bg is None:
+            bg = self._cloth(camera, channels)
+            self._bg[channels] = bg
+        return bg
+
+    def _cloth(self, camera: PinholeCamera, channels: int) -> np.ndarray:
+        w, h = self.size
+        n = 17
+        us, vs = np.meshgrid(np.linspace(0, w - 1, n), np.linspace(0, h - 1, n))
+        cx, cy = camera.centre
+        d = np.stack([(us - cx) / camera.focal, (vs - cy) / camera.focal, np.ones_like(us)], -1).reshape(-1, 3)
+        d = d @ camera.pose.matrix[:3, :3].T
+        c = camera.position
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = -c[2] / d[:, 2]
+        hit = (d[:, 2] < -1e-9) & (t > 0)
+        pts = c + np.where(hit, t, 0.0)[:, None] * d
+        up = np.tile([0.0, 0.0, 1.0], (len(pts), 1))
+        lit = np.where(hit, self.lamp.light(pts, up), 1.0).reshape(n, n).astype(np.float32)
+        wall = (~hit).reshape(n, n)
+        lit = cv2.resize(lit, (w, h), interpolation=cv2.INTER_LINEAR)
+        wall = cv2.resize(wall.astype(np.float32), (w, h), interpolation=cv2.INTER_LINEAR)
+        planes = []
+        for k in range(3):
+            v = (1.0 - wall) * CLOTH[k] * lit + wall * WALL[k] + self._weave
+            planes.append(np.clip(np.rint(v), 0, 255).astype(np.uint8))
+        if channels == 1:
+            v = (1.0 - wall) * grey(CLOTH) * lit + wall * grey(WALL) + self._weave
+            return np.clip(np.rint(v), 0, 255).astype(np.uint8)
+        return cv2.merge(planes)
+
+    # --- the frame ----------------------------------------------------------
+    def render(self, camera: PinholeCamera, solids, colour: bool = False,
+               window: tuple[int, int, int, int] | None = None, dt: float | None = None) -> np.ndarray:
+        """One frame (or the *window* x, y, w, h of one) of *solids* seen by *camera*.
+
+        *dt* is the time since the last frame, for the automatic gain; None
+        lets the gain settle at once (a first frame, or a still observer).
+        """
+        if tuple(camera.size) != self.size:
+            raise ValueError(f"renderer is {self.size}, camera is {camera.size}")
+        ch = 3 if colour else 1
+        x0, y0, ww, hh = self._clip(window)
+        cam = camera if window is None else camera.window(x0, y0, ww, hh)
+        img = self._background(camera, ch)[y0:y0 + hh, x0:x0 + ww].copy()
+        mask = self._mask[:hh, :ww]
+        mask[:] = 0
+        wood = self._draw(cam, solids, img, mask, ch)
+        if wood:
+            sl = (slice(y0, y0 + hh), slice(x0, x0 + ww))
+            cv2.add(img, self._grain_pos[ch][sl], dst=img, mask=mask)
+            cv2.subtract(img, self._grain_neg[ch][sl], dst=img, mask=mask)
+        return self._sense(img, x0, y0, ch, dt, full=window is None)
+
+    def _clip(self, window) -> tuple[int, int, int, int]:
+        w, h = self.size
+        if window is None:
+            return 0, 0, w, h
+        try:
+            x, y, ww, hh = (int(round(v)) for v in window)
+        except (TypeError, ValueError):
+            raise ValueError(f"a window is (x, y, w, h), not {window!r}") from None
+        x1, y1 = min(max(x + ww, 0), w), min(max(y + hh, 0), h)
+        x, y = min(max(x, 0), w), min(max(y, 0), h)
+        if x1 - x < 1 or y1 - y < 1:
+            raise ValueError(f"window {window!r} lies outside the {w}x{h} image")
+        return x, y, x1 - x, y1 - y
+
+    def _draw(self, cam: PinholeCamera, solids, img: np.ndarray, mask: np.ndarray, ch: int) -> bool:
+        """Shadows, then faces far to near; returns whether any wood was drawn."""
+        solids = [s for s in solids if s.material in ALBEDO]
+        n = len(solids)
+        if n == 0:
+            return False
+        mats = np.stack([s.pose.matrix for s in solids])                    # n,4,4
+        rot, ctr = mats[:, :3, :3], mats[:, :3, 3]
+        half = np.array([s.size for s in solids], dtype=float) / 2.0         # n,3
+        corners = np.einsum("nij,nkj->nki", rot, _SIGNS[None] * half[:, None, :]) + ctr[:, None, :]
+        cpos = cam.position
+        lamp = self.lamp
+        # --- cast shadows on the table (only from what stands below the lamp)
+        below = corners[:, :, 2].max(axis=1) < lamp.position[2] - 1.0
+        shade_cloth = lamp.ambient
+        if below.any():
+            sh = lamp.shadow_of(corners[below].reshape(-1, 3))
+            uv = cam.project(sh).reshape(-1, 8, 2)
+            if ch == 1:
+                col_sh = (grey(CLOTH) * shade_cloth,)
+            else:
+                col_sh = tuple(c * shade_cloth for c in CLOTH)
+            for poly in uv:
+                if not np.isfinite(poly).all():
+                    continue
+                hull = cv2.convexHull((poly * _ONE).astype(np.int32))
+                cv2.fillConvexPoly(img, hull, col_sh, cv2.LINE_AA, _SHIFT)
+        # --- faces
+        normals = rot[:, :, _FACE_AXIS].transpose(0, 2, 1) * _FACE_SIGN[None, :, None]     # n,6,3
+        fc = ctr[:, None, :] + normals * half[:, _FACE_AXIS, None]                             # n,6,3
+        facing = np.einsum("nfk,nfk->nf", cpos - fc, normals) > 1e-9
+        uv = cam.project(corners.reshape(-1, 3)).reshape(n, 8, 2)
+        ok = np.isfinite(uv).all(axis=(1, 2)) & (cam.depth(ctr) > NEAR)
+        facing &= ok[:, None]
+        # drop faces that touch an equal, opposite face of the same owner (inside a part)
+        vi, vf = np.nonzero(facing)
+        if len(vi) == 0:
+            return False
+        owners = np.array([zlib.crc32(s.owner.encode()) for s in solids])
+        area = np.stack([half[:, 1] * half[:, 2], half[:, 0] * half[:, 2], half[:, 0] * half[:, 1]], 1)[:, _FACE_AXIS]
+        vfc, vn = fc[vi, vf], normals[vi, vf]
+        allfc, alln = fc.reshape(-1, 3), normals.reshape(-1, 3)
+        d2 = (vfc ** 2).sum(1)[:, None] + (allfc ** 2).sum(1)[None, :] - 2.0 * vfc @ allfc.T
+        inside = ((d2 < 0.25) & (vn @ alln.T < -0.99)
+                  & (owners[vi][:, None] == np.repeat(owners, 6)[None, :])
+                  & (np.abs(area[vi, vf][:, None] - area.reshape(-1)[None, :]) < 1.0))
+        keep = ~inside.any(axis=1)
+        vi, vf = vi[keep], vf[keep]
+        dist = np.einsum("ik,ik->i", fc[vi, vf] - cpos, fc[vi, vf] - cpos)
+        order = np.argsort(-dist, kind="stable")
+        vi, vf = vi[order], vf[order]
+        light = lamp.light(fc[vi, vf], normals[vi, vf])
+        polys = np.rint(uv[vi[:, None], _FACES[vf]] * _ONE).astype(np.int32)                # m,4,2
+        wood = False
+        for k in range(len(vi)):
+            s = solids[vi[k]]
+            alb = ALBEDO[s.material]
+            f = light[k]
+            if s.material == "wood":
+                f *= self._tone(s.owner)
+                wood = True
+            if ch == 1:
+                col = (grey(alb) * f,)
+            else:
+                col = (alb[0] * f, alb[1] * f, alb[2] * f)
+            cv2.fillConvexPoly(img, polys[k], col, cv2.LINE_AA, _SHIFT)
+            cv2.fillConvexPoly(mask, polys[k], 255 if s.material == "wood" else 0, cv2.LINE_8, _SHIFT)
+        return wood
+
+    def _sense(self, img: np.ndarray, x0: int, y0: int, ch: int, dt: float | None, full: bool) -> np.ndarray:
+        """Vignetting and automatic gain in one multiply, then the noise (§4.3: a CCD with AGC)."""
+        hh, ww = img.shape[:2]
+        vig = self._vig[ch][y0:y0 + hh, x0:x0 + ww]
+        s = self.sensor
+        if full or self.gain is None:
+            sub = img[::8, ::8]
+            level = float(sub.mean()) * float(vig[::8, ::8].mean()) / 255.0
+            want = min(max(s.agc_target / max(level, 1.0), s.gain[0]), s.gain[1])
+            if self.gain is None or dt is None:
+                self.gain = want
+            else:
+                self.gain += (want - self.gain) * (1.0 - math.exp(-max(dt, 0.0) / s.agc_tau))
+        out = cv2.multiply(img, vig, scale=self.gain / 255.0)
+        ox, oy = (int(v) for v in self._rng.integers(0, self.PAD, 2))
+        sl = (slice(oy + y0, oy + y0 + hh), slice(ox + x0, ox + x0 + ww))
+        cv2.add(out, self._noise_pos[ch][sl], dst=out)
+        cv2.subtract(out, self._noise_neg[ch][sl], dst=out)
+        self.frames += 1
+        return out
