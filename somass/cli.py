@@ -24,6 +24,79 @@ def cli() -> None:
 
 # --- language: check, modules (issue 2) -------------------------------------
 
+
+@cli.command("check")
+@click.argument("paths", nargs=-1, type=click.Path())
+@click.option("--cell", "cell", type=click.Path(), default=None,
+              help="Cell TOML whose names seed the symbol table (default: plans/cells/default.toml).")
+@click.option("--json", "as_json", is_flag=True, help="Print the diagnostics as JSON.")
+@click.option("-q", "--quiet", is_flag=True, help="Print only problems.")
+def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bool) -> None:
+    """Statically check plans before anything moves (all plans under plans/ when no PATH is given).
+
+    Exit 0 when every plan is clean, 1 when problems were found, 2 on bad usage.
+    """
+    import json
+
+    from somass.lang.cellnames import default_cell_path, load_cell_names
+    from somass.lang.check import check_file
+    from somass.lang.errors import PlanError
+    from somass.lang.locate import collect_plans
+    from somass.registry import default_registry
+
+    try:
+        names = load_cell_names(cell if cell else default_cell_path())
+    except PlanError as e:
+        click.echo(str(e), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    files, missing = collect_plans(paths)
+    for m in missing:
+        click.echo(f"{m}: error: no such file or directory", err=True)
+    if missing:
+        raise SystemExit(EXIT_BAD_INPUT)
+    if not files:
+        click.echo("error: no plans to check", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    registry = default_registry()
+    report, problems = [], 0
+    for f in files:
+        diags = check_file(f, registry, names)
+        problems += len(diags)
+        report.append({"path": str(f), "diagnostics": [d.as_dict() for d in diags]})
+        if as_json:
+            continue
+        for d in diags:
+            click.echo(d.format())
+        if not diags and not quiet:
+            click.echo(f"{f}: ok")
+    if as_json:
+        click.echo(json.dumps({"plans": report, "problems": problems}, indent=2))
+    elif not quiet or problems:
+        bad = sum(1 for r in report if r["diagnostics"])
+        click.echo(f"{len(files)} plan(s) checked: {bad} with problems, {problems} problem(s) in all")
+    raise SystemExit(EXIT_FAILED if problems else EXIT_OK)
+
+
+@cli.command("modules")
+@click.option("--json", "as_json", is_flag=True, help="The catalogue as JSON data.")
+@click.option("--markdown", "as_markdown", is_flag=True, help="The catalogue as Markdown (docs/modules.md).")
+def modules_cmd(as_json: bool, as_markdown: bool) -> None:
+    """Print the catalogue of behavioural modules and their specifications (thesis appendix A)."""
+    from somass.lang import catalogue
+    from somass.registry import default_registry
+
+    if as_json and as_markdown:
+        click.echo("error: choose one of --json and --markdown", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    reg = default_registry()
+    if as_json:
+        click.echo(catalogue.as_json(reg))
+    elif as_markdown:
+        click.echo(catalogue.markdown(reg), nl=False)
+    else:
+        click.echo(catalogue.text(reg), nl=False)
+
+
 # --- planner: solve, plan, show (issue 3) -----------------------------------
 
 # --- cell: render (issue 4) --------------------------------------------------

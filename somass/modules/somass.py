@@ -19,10 +19,11 @@ _FAMILY = "somass"
 
 @behaviour(
     "sinit",
-    objective="Bring the cell to its initial state: hand at its park position, fingers open, sweeping edge lifted.",
+    objective="Initialise the cell: open the fingers, lift the sweeping edge, raise the hand to its safe height "
+              "and send the camera head home.",
     params=(),
     assumptions=("the arm is calibrated and free to move",),
-    failures=("the arm cannot reach its park position",),
+    failures=("the arm cannot reach its safe height",),
     section="§4.1.3, fig. 4-5",
     family=_FAMILY,
 )
@@ -32,28 +33,28 @@ def sinit(ctx):
 
 @behaviour(
     "zjustz",
-    objective="Justify a location's height: set loc's z to the grasp height of a part `height` cubes tall.",
+    objective="Justify a location's height: set loc's z to n cubes (the grasp point of the grasped cube's top face).",
     params=(
         param("loc", "transform", "inout", "the part's nominal location (its z is rewritten)"),
-        param("height", "real", "in", "the part's height in cube units"),
+        param("n", "real", "in", "height of the grasped cube's top face above loc's surface, cube units"),
     ),
     assumptions=("the part rests on the table in the presentation the cell file names",),
-    failures=("height is not a positive number of cubes",),
+    failures=("n is not a positive number of cubes",),
     section="§4.1.3, fig. 4-5",
     family=_FAMILY,
 )
-def zjustz(ctx, loc, height):
+def zjustz(ctx, loc, n):
     raise NotImplementedYet("zjustz")
 
 
 @behaviour(
     "zpcalc",
-    objective="Calculate a put-down location in the assembly: origin moved by (dx, dy) cubes plus padding gaps.",
+    objective="Calculate a put-down location in the assembly: loc := origin : TRANS(x*cube + padx, y*cube + pady, 0).",
     params=(
         param("origin", "transform", "in", "where the assembly is built (centre)"),
-        param("put", "transform", "out", "the put-down location it defines (bN.put)"),
-        param("dx", "real", "in", "x offset of the part from origin, in cube units"),
-        param("dy", "real", "in", "y offset of the part from origin, in cube units"),
+        param("loc", "transform", "out", "the put-down location it defines (bN.put)"),
+        param("x", "real", "in", "x of the grasped cube's centre from origin, cube units"),
+        param("y", "real", "in", "y of the grasped cube's centre from origin, cube units"),
         param("padx", "real", "in", "padding gap added along x, mm (a multiple of gap)"),
         param("pady", "real", "in", "padding gap added along y, mm (a multiple of gap)"),
         param("mode", "symbol", "in", "how the part is released (drop: let go a little above its support)"),
@@ -63,7 +64,7 @@ def zjustz(ctx, loc, height):
     section="§4.1.2, §4.1.3, fig. 4-5",
     family=_FAMILY,
 )
-def zpcalc(ctx, origin, put, dx, dy, padx, pady, mode):
+def zpcalc(ctx, origin, loc, x, y, padx, pady, mode):
     raise NotImplementedYet("zpcalc")
 
 
@@ -72,13 +73,13 @@ def zpcalc(ctx, origin, put, dx, dy, padx, pady, mode):
     objective="Centre a part at a known location by sweeping it with a straight edge from four sides "
               "(two sweeps constrain x, two constrain y).",
     params=(
-        param("loc", "transform", "inout", "the part's nominal location; where the part ends up"),
-        param("edge1", "transform", "in", "orientation of the edge for the first pair of sweeps"),
-        param("lo1", "real", "in", "extent of the part below loc along the first sweep axis, cube units"),
-        param("hi1", "real", "in", "extent of the part above loc along the first sweep axis, cube units"),
-        param("edge2", "transform", "in", "orientation of the edge for the second pair of sweeps"),
-        param("lo2", "real", "in", "extent of the part below loc along the second sweep axis, cube units"),
-        param("hi2", "real", "in", "extent of the part above loc along the second sweep axis, cube units"),
+        param("loc", "transform", "in", "the part's nominal location; the part ends up aligned with it"),
+        param("e1", "transform", "in", "edge orientation of the first pass (hand at loc:e1; edge along its x)"),
+        param("lo1", "real", "in", "low face of the bottom layer across the first pass's edge, cube units"),
+        param("hi1", "real", "in", "high face of the bottom layer across the first pass's edge, cube units"),
+        param("e2", "transform", "in", "edge orientation of the second pass"),
+        param("lo2", "real", "in", "low face across the second pass's edge, cube units"),
+        param("hi2", "real", "in", "high face across the second pass's edge, cube units"),
     ),
     assumptions=("the part lies within about ±30 mm and ±40° of loc (§4.8)",
                  "nothing else lies within the sweep area",
@@ -87,7 +88,7 @@ def zpcalc(ctx, origin, put, dx, dy, padx, pady, mode):
     section="§4.1.3, fig. 4-6, §7.2",
     family=_FAMILY,
 )
-def zpatget(ctx, loc, edge1, lo1, hi1, edge2, lo2, hi2):
+def zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
     raise NotImplementedYet("zpatget")
 
 
@@ -125,14 +126,14 @@ def zpick(ctx, loc):
               "again with another.",
     params=(
         param("table", "transform", "in", "the regrasp table's location"),
-        param("grasp1", "transform", "in", "the hand's rotation for the put-down on the table"),
+        param("g1", "transform", "in", "hand orientation for the put-down on the table"),
         param("x1", "real", "in", "put-down offset on the table along x, cube units"),
         param("y1", "real", "in", "put-down offset on the table along y, cube units"),
-        param("z1", "real", "in", "put-down height above the table top, cube units"),
-        param("grasp2", "transform", "in", "the hand's rotation for the pick-up from the table"),
+        param("z1", "real", "in", "put-down grasp height above the regrasp table's top, cube units"),
+        param("g2", "transform", "in", "hand orientation for the pick-up from the table"),
         param("x2", "real", "in", "pick-up offset on the table along x, cube units"),
         param("y2", "real", "in", "pick-up offset on the table along y, cube units"),
-        param("z2", "real", "in", "pick-up height above the table top, cube units"),
+        param("z2", "real", "in", "pick-up grasp height above the regrasp table's top, cube units"),
     ),
     assumptions=("the part is in the hand in the orientation the planner expects",
                  "the part is stable on the table during the regrasp (§7.2)"),
@@ -140,7 +141,7 @@ def zpick(ctx, loc):
     section="§4.1.3, §7.2",
     family=_FAMILY,
 )
-def zmanip(ctx, table, grasp1, x1, y1, z1, grasp2, x2, y2, z2):
+def zmanip(ctx, table, g1, x1, y1, z1, g2, x2, y2, z2):
     raise NotImplementedYet("zmanip")
 
 
