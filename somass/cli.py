@@ -99,6 +99,77 @@ def modules_cmd(as_json: bool, as_markdown: bool) -> None:
 
 # --- planner: solve, plan, show (issue 3) -----------------------------------
 
+
+def _load_shape_or_exit(path: str):
+    """Parse a .shape file; a bad one prints FILE:LINE: error and exits 2."""
+    from somass.planner.shape import ShapeError, load_shape
+
+    try:
+        return load_shape(path)
+    except ShapeError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+@cli.command("solve")
+@click.argument("shape", type=click.Path(dir_okay=False))
+@click.option("--count", "count_only", is_flag=True, help="Print only the counts.")
+@click.option("--limit", type=click.IntRange(min=1), default=None, help="Stop after N unique solutions.")
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
+def solve_cmd(shape: str, count_only: bool, limit: int | None, as_json: bool) -> None:
+    """Find how the seven Soma-4 parts fill SHAPE (labelled and unique counts, §4.1.2)."""
+    import json
+
+    from somass.planner.listing import LEGEND, layers_text, solve
+
+    fig = _load_shape_or_exit(shape)
+    res = solve(fig, limit=limit)
+    if as_json:
+        click.echo(json.dumps(res.as_dict(with_solutions=not count_only)))
+    else:
+        more = "" if res.complete else f" (stopped at --limit {limit})"
+        if not count_only:
+            click.echo(f"; {LEGEND}")
+            for k, sol in enumerate(res.unique, start=1):
+                click.echo(f"solution {k}:")
+                click.echo(layers_text(fig, sol))
+        click.echo(f"{fig.name}: {len(res.unique)} unique, {res.labelled} labelled solutions{more} "
+                   f"(symmetry group of order {res.group_order})")
+    if not res.unique:
+        if not as_json:
+            click.echo(f"{fig.name}: no solution (search exhausted)", err=True)
+        raise SystemExit(EXIT_FAILED)
+
+
+@cli.command("show")
+@click.argument("shape", type=click.Path(dir_okay=False))
+@click.option("--solution", "k", type=click.IntRange(min=0), default=0,
+              help="Draw unique solution K (1-based); 0 draws the bare figure.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), required=True, help="The PNG to write.")
+def show_cmd(shape: str, k: int, output: str) -> None:
+    """Draw SHAPE, or one of its covers coloured by piece, as an isometric PNG."""
+    from somass.planner.picture import draw
+    from somass.planner.solver import Cover
+
+    fig = _load_shape_or_exit(shape)
+    sol = None
+    if k:
+        cover = Cover(fig)
+        masks = cover.unique(limit=k)
+        if len(masks) < k:
+            click.echo(f"{shape}: error: --solution {k}, but the figure has only {len(masks)} unique solutions",
+                       err=True)
+            raise SystemExit(EXIT_BAD_INPUT if masks else EXIT_FAILED)
+        sol = cover.solution(masks[k - 1])
+    title = f"{fig.name}" + (f" — solution {k}" if k else "")
+    try:
+        draw(fig, sol, output, title=title)
+    except OSError as exc:
+        click.echo(f"{output}: error: cannot write: {exc.strerror}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    click.echo(f"wrote {output}")
+
+
 # --- cell: render (issue 4) --------------------------------------------------
 
 # --- execution: run (issue 5) -----------------------------------------------

@@ -34,9 +34,9 @@ from functools import cached_property
 
 from somass.planner.pieces import (
     MIRROR_NAME,
-    PIECE_NAMES,
     PIECES,
     Cell,
+    Piece,
     Matrix,
     apply,
     cube_group,
@@ -45,7 +45,6 @@ from somass.planner.pieces import (
 )
 from somass.planner.shape import Shape
 
-_MIRRORED_INDEX = tuple(PIECE_NAMES.index(MIRROR_NAME[n]) for n in PIECE_NAMES)
 
 
 @dataclass(frozen=True)
@@ -68,7 +67,10 @@ class Solution:
         return tuple(p.mask for p in self.placements)
 
     def cells_of(self, piece: str) -> tuple[Cell, ...]:
-        return self.placements[PIECE_NAMES.index(piece)].cells
+        for p in self.placements:
+            if p.piece == piece:
+                return p.cells
+        raise KeyError(piece)
 
     def grid(self) -> dict[Cell, str]:
         """Cell → piece name."""
@@ -88,8 +90,18 @@ class Symmetry:
 class Cover:
     """Exact-cover solver for one figure.  Build once, ask many questions."""
 
-    def __init__(self, shape: Shape):
+    def __init__(self, shape: Shape, pieces: tuple[Piece, ...] = PIECES):
+        """``pieces`` defaults to the Soma-4 set; a subset is for tests on small figures.
+
+        Mirror images count as symmetries only when the piece set is closed
+        under mirroring (a mirror maps ``left`` to ``right``).
+        """
         self.shape = shape
+        self.pieces = tuple(pieces)
+        names = [p.name for p in self.pieces]
+        self._mirror_closed = all(MIRROR_NAME[n] in names for n in names)
+        self._mirrored_index = tuple(names.index(MIRROR_NAME[n]) if self._mirror_closed else k
+                                     for k, n in enumerate(names))
         # Bottom layer first, then y, then x: the lowest-empty-cell rule then
         # builds the figure the way gravity would, which prunes well.
         self.cells: tuple[Cell, ...] = tuple(sorted(shape.cells, key=lambda c: (c[2], c[1], c[0])))
@@ -102,7 +114,7 @@ class Cover:
         """Every placement of every piece inside the figure, per piece in ``PIECES`` order."""
         out = []
         cellset = self.index
-        for piece in PIECES:
+        for piece in self.pieces:
             found: dict[int, Placement] = {}
             for cells, _rots in orientations(piece.name):
                 ox, oy, oz = cells[0]
@@ -125,7 +137,7 @@ class Cover:
     def _by_low(self) -> tuple[tuple[tuple[int, ...], ...], ...]:
         """``_by_low[cell][piece]`` = masks of that piece whose lowest cell is ``cell``."""
         n = len(self.cells)
-        table = [[[] for _ in PIECES] for _ in range(n)]
+        table = [[[] for _ in self.pieces] for _ in range(n)]
         for k, ps in enumerate(self.placements):
             for p in ps:
                 low = (p.mask & -p.mask).bit_length() - 1
@@ -138,6 +150,8 @@ class Cover:
         target = set(self.cells)
         out = []
         for m in cube_group():
+            if is_mirror(m) and not self._mirror_closed:
+                continue
             img = [apply(m, c) for c in self.cells]
             shift = tuple(-min(c[i] for c in img) for i in range(3))
             moved = [(c[0] + shift[0], c[1] + shift[1], c[2] + shift[2]) for c in img]
@@ -179,7 +193,7 @@ class Cover:
         gi = g if isinstance(g, int) else self.symmetries.index(g)
         moved = [self._moved(gi, m) for m in masks]
         if self.symmetries[gi].mirror:
-            return tuple(moved[_MIRRORED_INDEX[k]] for k in range(len(moved)))
+            return tuple(moved[self._mirrored_index[k]] for k in range(len(moved)))
         return tuple(moved)
 
     def solution(self, masks: tuple[int, ...]) -> Solution:
@@ -197,7 +211,7 @@ class Cover:
         """Depth-first: fill the lowest empty cell with each unused piece that fits there."""
         by_low = self._by_low
         full = self.full
-        npieces = len(PIECES)
+        npieces = len(self.pieces)
         placed = [chosen[k] if used >> k & 1 else 0 for k in range(npieces)]
         append = out.append
 
@@ -228,9 +242,9 @@ class Cover:
     def labelled(self, limit: int | None = None) -> list[tuple[int, ...]]:
         """All labelled covers by plain search (no symmetry used), as mask tuples."""
         out: list[tuple[int, ...]] = []
-        if sum(p.size for p in PIECES) != len(self.cells):
+        if sum(p.size for p in self.pieces) != len(self.cells):
             return out
-        self._search(0, 0, [0] * len(PIECES), out, limit)
+        self._search(0, 0, [0] * len(self.pieces), out, limit)
         return out
 
     @cached_property
@@ -242,7 +256,7 @@ class Cover:
         to the larger piece (it constrains the rest more).
         """
         best = None
-        for k, piece in enumerate(PIECES):
+        for k, piece in enumerate(self.pieces):
             if MIRROR_NAME[piece.name] != piece.name:
                 continue
             masks = [p.mask for p in self.placements[k]]
@@ -258,15 +272,26 @@ class Cover:
             key = (len(reps), -piece.size, k)
             if best is None or key < best[0]:
                 best = (key, k, reps)
-        assert best is not None
+        if best is None:  # no achiral piece in a test subset: break nothing
+            return -1, []
         return best[1], best[2]
 
     def unique(self, limit: int | None = None) -> list[tuple[int, ...]]:
         """One cover per orbit of G (its representative has the breaking piece at a representative placement)."""
-        if sum(p.size for p in PIECES) != len(self.cells):
+        if sum(p.size for p in self.pieces) != len(self.cells):
             return []
         k, reps = self._breaker
-        chosen = [0] * len(PIECES)
+        if k < 0:
+            found = self.labelled()
+            seen: set = set()
+            out = []
+            for f in found:
+                key = min(self.orbit(f))
+                if key not in seen:
+                    seen.add(key)
+                    out.append(f)
+            return out[:limit] if limit else out
+        chosen = [0] * len(self.pieces)
         result: list[tuple[int, ...]] = []
         for m, stab in reps:
             chosen[k] = m
