@@ -1,0 +1,165 @@
+"""What holds a part up, and what happens when nothing does (DESIGN §6).
+
+A released part drops straight down until one of its cubes meets a surface:
+the table, the top of the regrasp table, or the top face of a cube of another
+part.  It is stable when its centre of mass lies over the convex hull of its
+contact patches; otherwise it tips over the nearest edge of that hull by a
+quarter turn and drops again.  Every tip is reported by the world as a
+``topple`` event (never hidden): the L-shape falling over during a regrasp is
+half of SOMASS's real failures (thesis §7.2).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from sim.part import Part, split_rotation
+from somass.lang.values import Transform
+
+#: A cube counts as touching a support when their faces are within this (mm).
+CONTACT_TOL = 0.5
+#: How far a released cube may already overlap a surface and still rest on it (mm).
+PENETRATION_TOL = 8.0
+
+
+@dataclass(frozen=True)
+class Surface:
+    """A static horizontal surface: the table (no outline: infinite) or the regrasp table top."""
+
+    name: str
+    top: float
+    outline: np.ndarray | None = None  #: 4×2 corners, or None for the whole table
+
+
+@dataclass(frozen=True)
+class Settled:
+    """Where a dropped part comes to rest and whether it stays there."""
+
+    z: float                      #: the part's new height (centre of cell (0, 0, 0))
+    hull: np.ndarray              #: k×2 convex hull of its contact patches
+    stable: bool
+    com: np.ndarray               #: its centre of mass (x, y)
+    supporters: tuple[str, ...]   #: names of what it rests on
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    area, poly = cv2.intersectConvexConvex(a.astype(np.float32), b.astype(np.float32))
+    if area <= 1e-3 or poly is None:
+        return None
+    return poly.reshape(-1, 2).astype(float)
+
+
+def settle(part: Part, others: list[Part], surfaces: list[Surface]) -> Settled:
+    """Drop *part* from its present height onto what lies below it."""
+    centres = part.cube_centres()
+    half = part.cube / 2.0
+    bottoms = centres[:, 2] - half
+    # Candidate supporters per cube: (top height, outline, name).
+    cands: list[list[tuple[float, np.ndarray, str]]] = []
+    other_feet = [(o, o.cube_centres(), [o.footprint(i) for i in range(len(o.cells))]) for o in others]
+    for i in range(len(part.cells)):
+        fp = part.footprint(i)
+        lst: list[tuple[float, np.ndarray, str]] = []
+        for s in surfaces:
+            if s.top > bottoms[i] + PENETRATION_TOL:
+                continue
+            if s.outline is None:
+                lst.append((s.top, fp, s.name))
+            else:
+                patch = _overlap(fp, s.outline)
+                if patch is not None:
+                    lst.append((s.top, patch, s.name))
+        for o, oc, feet in other_feet:
+            for j, ofp in enumerate(feet):
+                top = oc[j, 2] + o.cube / 2.0
+                if top > bottoms[i] + PENETRATION_TOL:
+                    continue
+                patch = _overlap(fp, ofp)
+                if patch is not None:
+                    lst.append((top, patch, o.name))
+        cands.append(lst)
+    drops = [bottoms[i] - max((t for t, _, _ in c), default=-math.inf) for i, c in enumerate(cands)]
+    d = min(drops)
+    if not math.isfinite(d):  # nothing below at all: rest on the floor at z = 0
+        d = float(bottoms.min())
+    patches, names = [], set()
+    for i, c in enumerate(cands):
+        new_bottom = bottoms[i] - d
+        for t, patch, name in c:
+            if abs(new_bottom - t) <= CONTACT_TOL:
+                patches.append(patch)
+                names.add(name)
+    com = part.centre_of_mass()[:2]
+    if patches:
+        pts = np.vstack(patches).astype(np.float32)
+        hull = cv2.convexHull(pts).reshape(-1, 2).astype(float)
+        inside = cv2.pointPolygonTest(hull.astype(np.float32), (float(com[0]), float(com[1])), True)
+        stable = inside >= -1e-6
+    else:
+        hull, stable = np.zeros((0, 2)), False
+    return Settled(z=part.z - d, hull=hull, stable=bool(stable), com=com, supporters=tuple(sorted(names)))
+
+
+def _nearest_on_hull(hull: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The point of the hull's boundary nearest *p*, and that edge's direction."""
+    best = None
+    n = len(hull)
+    for k in range(n):
+        a, b = hull[k], hull[(k + 1) % n]
+        ab = b - a
+        L2 = float(ab @ ab)
+        t = 0.0 if L2 == 0 else max(0.0, min(1.0, float((p - a) @ ab) / L2))
+        q = a + t * ab
+        dist = float(np.linalg.norm(p - q))
+        if best is None or dist < best[0]:
+            best = (dist, q, ab)
+    assert best is not None
+    return best[1], best[2]
+
+
+def _axis_rotation(axis: np.ndarray, deg: float) -> np.ndarray:
+    k = axis / np.linalg.norm(axis)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    t = math.radians(deg)
+    return np.eye(3) + math.sin(t) * K + (1 - math.cos(t)) * K @ K
+
+
+def tip_over(part: Part, settled: Settled) -> tuple[float, float]:
+    """Turn *part* a quarter turn over the hull edge nearest its centre of mass.
+
+    Mutates the part's cells and pose (it is then above its new support and
+    must be settled again).  Returns the (x, y) of the pivot, for the event.
+    """
+    com = settled.com
+    if len(settled.hull) == 0:  # no support at all: it falls flat where it is
+        pivot = com.copy()
+        out = np.array([1.0, 0.0])
+    else:
+        pivot, _ = _nearest_on_hull(settled.hull, com)
+        out = com - pivot
+        if np.linalg.norm(out) < 1e-9:
+            out = np.array([1.0, 0.0])
+    out = out / np.linalg.norm(out)
+    # The tipping axis is the part's horizontal axis nearest z × out, so the
+    # part stays axis aligned.
+    want = np.cross([0.0, 0.0, 1.0], [out[0], out[1], 0.0])
+    c, s = math.cos(math.radians(part.yaw)), math.sin(math.radians(part.yaw))
+    axes = [np.array([c, s, 0.0]), np.array([-s, c, 0.0])]
+    axis = max((a * (1 if a @ want >= 0 else -1) for a in axes), key=lambda a: float(a @ want))
+    r = _axis_rotation(axis, 90.0)
+    bottom = part.bottom
+    pv = np.array([pivot[0], pivot[1], bottom])
+    full = Transform.rz(part.yaw).matrix[:3, :3]
+    new_rot = r @ full
+    origin = np.array([part.x, part.y, part.z])
+    new_origin = r @ (origin - pv) + pv
+    q, yaw, _ = split_rotation(new_rot)
+    part.reorient(q)
+    part.x, part.y, part.z, part.yaw = float(new_origin[0]), float(new_origin[1]), float(new_origin[2]), yaw
+    # Lift it so it drops onto whatever is there (never starts inside the table).
+    lift = max(0.0, bottom - part.bottom) + 1.0
+    part.z += lift
+    return float(pivot[0]), float(pivot[1])
