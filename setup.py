@@ -7,8 +7,10 @@ checkout (DESIGN §3), and is shipped inside the wheel as the data package
 from setuptools import find_packages, setup
 
 setup(
-    packages=find_packages(include=["somass", "somass.*", "sim", "sim.*"]) + ["somass.grammar"],
-    package_dir={"somass.grammar": "grammar"},
-    package_data={"somass.grammar": ["*.lark"], "somass": ["data/**/*"]},
+    packages=find_packages(include=["somass", "somass.*", "sim", "sim.*"]) + ["somass.grammar", "somass.data.plans"],
+    package_dir={"somass.grammar": "grammar", "somass.data.plans": "plans"},
+    package_data={"somass.grammar": ["*.lark"], "somass": ["data/**/*"],
+                  # the example plans, cells and shapes, so an installed somass finds them (issue 2)
+                  "somass.data.plans": ["*.txt", "*.plan", "cells/*.toml", "shapes/*.shape", "**/*.txt"]},
     include_package_data=True,
 )
