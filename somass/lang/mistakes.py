@@ -11,7 +11,7 @@ KNOWN_MISTAKES: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("missing ')': the argument list is not closed",
      ("CALL zget(b4.get", "CALL zget(", "CALL zpcalc(centre, b4.put, 1", "CALL zget(b4.get:RZ(0)", "x = RZ(90")),
     ("missing ')': the parenthesis is not closed",
-     ("x = (1 + 2", "x = ((1)", "CALL zget((b4.get)")),
+     ("x = (1 + 2", "x = ((1)")),
     ("a module call needs parentheses: write 'CALL name(...)'",
      ("CALL sinit", "CALL zget b4.get")),
     ("CALL needs a module name",

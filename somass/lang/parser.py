@@ -248,16 +248,47 @@ def _syntax_message(e: UnexpectedInput) -> tuple[int, int, int, str]:
     width = max(1, len(str(tok))) if tok.type not in ("_NL", "$END") else 1
     if tok.type in _keyword_types() and "NAME" in e.expected:
         return line, col, width, f"'{tok}' is a reserved word and cannot be used as a name"
-    label = e.match_examples(lambda s: _lark().parse(s, start="line"), _examples(),
-                             token_type_match_fallback=True, use_accepts=True)
+    label = _match_known_mistake(e)
     if label:
         return line, col, width, label
     return line, col, width, f"unexpected {_describe(tok)}; expected {_expected(e.expected)}"
 
 
 @functools.cache
-def _examples() -> dict[str, list[str]]:
-    return {msg: [ex + "\n" for ex in exs] for msg, exs in KNOWN_MISTAKES}
+def _example_errors() -> tuple:
+    """(message, parser state, accepted terminals, token type, token text) of every known mistake, parsed once."""
+    out = []
+    for msg, exs in KNOWN_MISTAKES:
+        for ex in exs:
+            try:
+                _lark().parse(ex + "\n", start="line")
+            except UnexpectedToken as ut:
+                out.append((msg, ut.state, ut.accepts, ut.token.type, str(ut.token)))
+            except UnexpectedInput:
+                continue
+    return tuple(out)
+
+
+def _match_known_mistake(e: UnexpectedToken) -> str | None:
+    """The known mistake whose parser state matches *e*'s (lark's ``match_examples`` rule).
+
+    Same state and same accepted terminals; an exact token match wins, then a
+    token-type match, then the first state match.  (Written out rather than
+    calling ``UnexpectedInput.match_examples``: lark 1.3.1 raises a TypeError
+    in its debug logging when two examples share a state but not their
+    accepts, and re-parses every example on every error.)
+    """
+    by_type = by_state = None
+    for msg, state, accepts, ttype, text in _example_errors():
+        if state != e.state or accepts != e.accepts:
+            continue
+        if ttype == e.token.type and text == str(e.token):
+            return msg
+        if ttype == e.token.type and by_type is None:
+            by_type = msg
+        if by_state is None:
+            by_state = msg
+    return by_type or by_state
 
 
 # --- the entry point ---------------------------------------------------------------
