@@ -49,7 +49,7 @@ ALBEDO: dict[str, tuple[int, int, int]] = {
     "marker": (50, 215, 35),
     "edge": (95, 85, 75),
     "regrasp": (120, 120, 125),
-    "robot": (150, 155, 160),
+    "robot": (85, 90, 95),
     "white": (245, 245, 245),
 }
 CLOTH = (44, 42, 42)
@@ -79,7 +79,7 @@ class Lamp:
     share only, so it is darker than the lit cloth (§4.6).
     """
 
-    position: tuple[float, float, float] = (0.0, 300.0, 1500.0)
+    position: tuple[float, float, float] = (-400.0, 100.0, 1300.0)
     ambient: float = 0.45
     diffuse: float = 0.55
 
