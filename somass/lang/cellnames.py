@@ -12,6 +12,7 @@ a module knows only the plan's symbolic locations).
 """
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -105,8 +106,9 @@ def load_cell_names(path: str | Path) -> CellNames:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        line, col = getattr(e, "lineno", 1) or 1, getattr(e, "colno", 1) or 1
-        msg = str(e).split(" (at line")[0]
+        m = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
+        line, col = (int(m.group(1)), int(m.group(2))) if m else (1, 1)
+        msg = re.sub(r"\s*\(at (line \d+, column \d+|end of document)\)", "", str(e))
         raise PlanError([Diagnostic(p, Span.at(line, col), f"bad TOML: {msg}")]) from None
     return names_from_toml(data, p)
 

@@ -39,8 +39,10 @@ ANY = None
 
 
 def _close(name: str, candidates) -> str:
-    hit = difflib.get_close_matches(name.lower(), [c.lower() for c in candidates], n=1, cutoff=0.6)
-    return f"; did you mean '{hit[0]}'?" if hit else ""
+    """A did-you-mean suffix (names compare case-insensitively; the hint keeps the candidate's spelling)."""
+    by_lower = {c.lower(): c for c in candidates}
+    hit = difflib.get_close_matches(name.lower(), list(by_lower), n=1, cutoff=0.5)
+    return f"; did you mean '{by_lower[hit[0]]}'?" if hit else ""
 
 
 class Checker:
