@@ -79,7 +79,7 @@ class Lamp:
     share only, so it is darker than the lit cloth (§4.6).
     """
 
-    position: tuple[float, float, float] = (-400.0, 100.0, 1300.0)
+    position: tuple[float, float, float] = (300.0, 0.0, 1300.0)
     ambient: float = 0.45
     diffuse: float = 0.55
 

@@ -1,0 +1,55 @@
+"""Pictures of a cell at the start of a run, for people (``somass render``; DESIGN §6).
+
+What a module's camera sees (``camera``, ``left``, ``right``) after its first
+frame period, or the fixed observer's view of the whole cell (``overview``),
+which no module ever gets.  Writing is atomic: a PNG is encoded in memory and
+renamed into place, so a failure never leaves a half-written file.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+CAMERAS = ("camera", "left", "right", "overview")
+
+
+def start_frame(cell=None, seed: int = 0, camera: str = "camera", colour: bool = True) -> np.ndarray:
+    """The first frame camera *camera* grabs in the cell *cell* (a path or None for the default) with *seed*.
+
+    Raises ``sim.cellfile.CellError`` (or ``sim.optics.OpticsError`` wrapped in it)
+    for a bad cell file, ``ValueError`` for an unknown camera.
+    """
+    from sim.cell import build
+    from sim.cellfile import CellError
+    from sim.optics import OpticsError
+
+    if camera not in CAMERAS:
+        raise ValueError(f"no camera {camera!r}: the cameras are {', '.join(CAMERAS)}")
+    try:
+        c = build(cell, seed)
+    except OpticsError as exc:
+        raise CellError(f"{cell or 'the default cell'}: field {exc}") from None
+    return getattr(c.rig, camera).grab(colour=colour)
+
+
+def write_png(path: str | Path, image: np.ndarray) -> None:
+    """Write *image* as a PNG at *path*, all or nothing."""
+    p = Path(path)
+    ok, data = cv2.imencode(".png", image)
+    if not ok:
+        raise OSError(f"{p}: could not encode the image as PNG")
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=str(p.parent if str(p.parent) else "."))
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data.tobytes())
+        os.replace(tmp, p)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
