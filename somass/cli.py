@@ -172,6 +172,42 @@ def show_cmd(shape: str, k: int, output: str) -> None:
 
 # --- cell: render (issue 4) --------------------------------------------------
 
+
+@cli.command("render")
+@click.option("--cell", "cell", type=click.Path(dir_okay=False), default=None,
+              help="The cell file (default: plans/cells/default.toml).")
+@click.option("--seed", type=int, default=0, show_default=True, help="The run's seed (placement, errors, noise).")
+@click.option("--camera", "camera", type=click.Choice(["camera", "left", "right"]), default="camera",
+              show_default=True, help="Which module camera: the RTX's, or the stereo head's left or right.")
+@click.option("--overview", is_flag=True, help="The fixed observer's view of the whole cell (no module gets it).")
+@click.option("--grey", is_flag=True, help="A grey frame, as the grey visual routines see it.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), required=True, help="The PNG to write.")
+def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: bool, output: str) -> None:
+    """Write what a camera sees at the start of a run (thesis §4.3, §4.6)."""
+    from pathlib import Path
+
+    from sim.cellfile import CellError
+    from sim.snapshot import start_frame, write_png
+
+    if Path(output).suffix.lower() != ".png":
+        click.echo(f"{output}: error: the output must be a .png file", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    if not Path(output).resolve().parent.is_dir():
+        click.echo(f"{output}: error: no such directory", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    try:
+        image = start_frame(cell, seed, "overview" if overview else camera, colour=not grey)
+    except CellError as exc:
+        click.echo(f"error: {exc}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    try:
+        write_png(output, image)
+    except OSError as exc:
+        click.echo(f"{output}: error: {exc}", err=True)
+        raise SystemExit(EXIT_FAILED)
+    h, w = image.shape[:2]
+    click.echo(f"wrote {output} ({w}x{h}, {'overview' if overview else camera}, seed {seed})")
+
 # --- execution: run (issue 5) -----------------------------------------------
 
 # --- vision (issue 6) --------------------------------------------------------
