@@ -1,0 +1,101 @@
+"""Attributes of an object computed from its boundary list (thesis §8.4).
+
+Everything here is a function of the traced boundary (x_i, y_i), as in the
+thesis: the centroid of the boundary points (8.11, 8.12), the area of the
+closed curve by the shoelace formula (8.13), the perimeter as the length of
+the list, compactness (8.14), and the orientation and eccentricity from the
+second moments of the boundary points about their mean (8.15–8.18, after
+Ballard and Brown 1982, p. 255).
+
+Two additions, because modules and users need them and they come from the
+same list at no cost: the *area* centroid (the first moments of the region
+the boundary encloses, by Green's theorem — the centroid ``cv2.moments``
+reports), which differs from the boundary mean for shapes such as an L; and
+a scale-free eccentricity √(1 − λ₂/λ₁) from the eigenvalues of the same
+moment matrix.  The thesis's (8.18) is kept as ``eccentricity_thesis``; the
+printed formula has 4·M₁₁ where Ballard and Brown have 4·M₁₁², and we follow
+Ballard and Brown.
+
+Angles are degrees measured from the image x axis towards +y (down), i.e.
+clockwise on the screen, in (−90, 90].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Attributes:
+    """The §8.4 attributes of one object, pixel units, x right and y down."""
+
+    centroid: tuple[float, float]           #: centroid of the enclosed region (Green's theorem)
+    boundary_centroid: tuple[float, float]  #: mean of the boundary points, (8.11, 8.12)
+    area: float                             #: shoelace area of the boundary polygon (8.13)
+    perimeter: int                          #: number of boundary points, n (§8.4)
+    length: float                           #: Euclidean length of the closed 8-connected list
+    compactness: float                      #: perimeter² / area (8.14)
+    orientation_deg: float                  #: axis of the boundary's second moments (8.17)
+    eccentricity: float                     #: √(1 − λ₂/λ₁) of the moment matrix, 0 (round/square) … 1 (line)
+    eccentricity_thesis: float              #: ((M₂₀ − M₀₂)² + 4M₁₁²) / area, (8.18)
+    bbox: tuple[int, int, int, int]         #: (x, y, w, h) of the boundary
+
+    def as_dict(self) -> dict:
+        return {
+            "centroid": [round(self.centroid[0], 3), round(self.centroid[1], 3)],
+            "boundary_centroid": [round(self.boundary_centroid[0], 3), round(self.boundary_centroid[1], 3)],
+            "area": round(self.area, 3),
+            "perimeter": self.perimeter,
+            "length": round(self.length, 3),
+            "compactness": round(self.compactness, 4) if math.isfinite(self.compactness) else None,
+            "orientation_deg": round(self.orientation_deg, 3),
+            "eccentricity": round(self.eccentricity, 4),
+            "eccentricity_thesis": round(self.eccentricity_thesis, 3) if math.isfinite(self.eccentricity_thesis) else None,
+            "bbox": list(self.bbox),
+        }
+
+
+def signed_area(boundary: np.ndarray) -> float:
+    """Half the shoelace sum (8.13) without the absolute value: > 0 for the tracer's clockwise-on-screen lists."""
+    x = boundary[:, 0].astype(np.float64)
+    y = boundary[:, 1].astype(np.float64)
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def attributes(boundary: np.ndarray) -> Attributes:
+    """The §8.4 attributes of the closed boundary list *boundary* (N×2, x, y)."""
+    b = np.asarray(boundary)
+    if b.ndim != 2 or b.shape[1] != 2 or b.shape[0] == 0:
+        raise ValueError(f"a boundary is an N×2 list of points, not shape {b.shape}")
+    x = b[:, 0].astype(np.float64)
+    y = b[:, 1].astype(np.float64)
+    n = b.shape[0]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    a2 = float(cross.sum())                 # twice the signed area
+    area = 0.5 * abs(a2)
+    xm, ym = float(x.mean()), float(y.mean())
+    if abs(a2) > 1e-9:
+        cx = float(((x + xn) * cross).sum() / (3.0 * a2))
+        cy = float(((y + yn) * cross).sum() / (3.0 * a2))
+    else:
+        cx, cy = xm, ym
+    steps = np.hypot(xn - x, yn - y)
+    dx, dy = xm - x, ym - y                 # (8.16): (x0 − x)^i (y0 − y)^j
+    m20, m02, m11 = float(dx @ dx), float(dy @ dy), float(dx @ dy)
+    theta = 0.5 * math.degrees(math.atan2(2.0 * m11, m20 - m02))
+    if theta <= -90.0:
+        theta += 180.0
+    d = math.hypot(m20 - m02, 2.0 * m11)
+    l1, l2 = 0.5 * (m20 + m02 + d), 0.5 * (m20 + m02 - d)
+    ecc = math.sqrt(max(0.0, 1.0 - l2 / l1)) if l1 > 0 else 0.0
+    ecc_t = ((m20 - m02) ** 2 + 4.0 * m11 * m11) / area if area > 0 else math.inf
+    x0, y0 = int(b[:, 0].min()), int(b[:, 1].min())
+    return Attributes(
+        centroid=(cx, cy), boundary_centroid=(xm, ym), area=area, perimeter=n,
+        length=float(steps.sum()), compactness=(n * n / area) if area > 0 else math.inf,
+        orientation_deg=theta, eccentricity=ecc, eccentricity_thesis=ecc_t,
+        bbox=(x0, y0, int(b[:, 0].max()) - x0 + 1, int(b[:, 1].max()) - y0 + 1),
+    )

@@ -1,0 +1,193 @@
+"""The corner filter, corner(w, a, t, e), and the edge lists between corners (thesis §8.5).
+
+After Malcolm (1983), *The outline corner filter*: imagine a worm of 2w
+boundary points crawling round the outline, head at P_n, middle at P_{n−w},
+tail at P_{n−2w}.  Its second difference
+
+    D_n = |P_n − 2 P_{n−w} + P_{n−2w}|                    (8.21)
+
+is zero along a straight edge and large at a corner, and the worm's middle is
+where a corner is reported.  Three kinds of corner:
+
+* **sharp** — where D rises above ``a``, the local maximum of D before it
+  falls back to ≤ ``a`` (figure 8-7);
+* **curve** — on a slowly turning curve, where the accumulated change
+  T_n = Σ D since the last corner p exceeds ``t`` (T is held at 0 until the
+  worm has left the last corner, n > p + 2w);
+* **deviation** — where the outline strays from the straight line from the
+  last corner to the head: O, the boundary point midway between P_p and P_n,
+  lies more than ``e`` from M, the midpoint of the chord (figure 8-8).
+
+The thesis ran w = 10, a = 7 and sharp corners only (t and e arbitrarily
+large), since the features of interest — the top edges of cubes — are sharp
+corners.  Those are the defaults.  The sharp filter is vectorised; curve and
+deviation corners depend on the last corner reported and are found by a
+sequential pass, run only when ``t`` or ``e`` is finite.
+
+Boundaries are closed, so the worm wraps round the list.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+W_DEFAULT, A_DEFAULT = 10, 7.0
+
+
+@dataclass(frozen=True)
+class Edge:
+    """A straight edge between two consecutive corners of an outline (§8.5, "corners linked by straight lines")."""
+
+    start: tuple[int, int]   #: (x, y) of the corner it leaves
+    end: tuple[int, int]     #: (x, y) of the corner it reaches (boundary order: object on the right)
+    i0: int                  #: index of ``start`` in the boundary list
+    i1: int                  #: index of ``end`` in the boundary list
+
+    @property
+    def length(self) -> float:
+        return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
+
+    @property
+    def angle_deg(self) -> float:
+        """Direction start → end, degrees from +x towards +y (down), in (−180, 180]."""
+        return math.degrees(math.atan2(self.end[1] - self.start[1], self.end[0] - self.start[0]))
+
+    @property
+    def midpoint(self) -> tuple[float, float]:
+        return (0.5 * (self.start[0] + self.end[0]), 0.5 * (self.start[1] + self.end[1]))
+
+    def as_dict(self) -> dict:
+        return {"start": list(self.start), "end": list(self.end), "length": round(self.length, 3),
+                "angle_deg": round(self.angle_deg, 3)}
+
+
+def curvature(boundary: np.ndarray, w: int = W_DEFAULT) -> np.ndarray:
+    """D at every boundary point taken as the worm's middle: |P_{m+w} − 2P_m + P_{m−w}| (8.21), cyclic."""
+    p = np.asarray(boundary, dtype=np.float64)
+    d = np.roll(p, -w, axis=0) - 2.0 * p + np.roll(p, w, axis=0)
+    return np.hypot(d[:, 0], d[:, 1])
+
+
+def corner(boundary: np.ndarray, w: int = W_DEFAULT, a: float = A_DEFAULT,
+           t: float = math.inf, e: float = math.inf) -> np.ndarray:
+    """The corner filter corner(w, a, t, e) of §8.5: indices of corner points, in boundary order.
+
+    Args:
+        boundary: N×2 closed boundary list (from the tracer).
+        w: the worm's half length, the smoothing interval (thesis: 10).
+        a: threshold on D for sharp corners (thesis: 7).
+        t: threshold on the accumulated change for curve corners (thesis: off).
+        e: threshold on the deviation for deviation corners (thesis: off).
+
+    Returns:
+        sorted ``int`` array of indices into *boundary*.  An outline shorter than
+        2w + 1 points is too small for the worm and has no corners.
+    """
+    b = np.asarray(boundary)
+    n = b.shape[0]
+    if w < 1:
+        raise ValueError(f"worm size w must be ≥ 1, not {w}")
+    if n < 2 * w + 1:
+        return np.zeros(0, dtype=np.int64)
+    D = curvature(b, w)
+    sharp = _sharp(D, a, w)
+    if math.isinf(t) and math.isinf(e):
+        return sharp
+    return _sequential(b, D, w, a, t, e)
+
+
+def _sharp(D: np.ndarray, a: float, w: int) -> np.ndarray:
+    """Local maxima of D over each run where D > a (figure 8-7), on a cyclic list."""
+    above = D > a
+    if not above.any():
+        return np.zeros(0, dtype=np.int64)
+    n = D.size
+    if above.all():
+        return np.array([int(np.argmax(D))])
+    # rotate so the list starts below the threshold: no run wraps round the end
+    s = int(np.argmin(above))
+    Dr = np.roll(D, -s)
+    ar = np.roll(above, -s).astype(np.int8)
+    edges = np.diff(np.concatenate(([0], ar, [0])))
+    starts = np.flatnonzero(edges == 1)
+    ends = np.flatnonzero(edges == -1)
+    peaks = np.array([st + int(np.argmax(Dr[st:en])) for st, en in zip(starts.tolist(), ends.tolist())])
+    peaks = (peaks + s) % n
+    peaks.sort()
+    return _merge(peaks, D, max(1, w // 2))
+
+
+def _merge(idx: np.ndarray, D: np.ndarray, gap: int) -> np.ndarray:
+    """Keep one corner (the larger D) of any two within *gap* points: noise splits one corner's run in two."""
+    if idx.size < 2:
+        return idx
+    n = D.size
+    keep = list(idx.tolist())
+    changed = True
+    while changed and len(keep) > 1:
+        changed = False
+        for i in range(len(keep)):
+            j = (i + 1) % len(keep)
+            if i == j:
+                break
+            d = (keep[j] - keep[i]) % n
+            if d <= gap:
+                drop = j if D[keep[i]] >= D[keep[j]] else i
+                keep.pop(drop)
+                changed = True
+                break
+    return np.array(sorted(keep), dtype=np.int64)
+
+
+def _sequential(b: np.ndarray, D: np.ndarray, w: int, a: float, t: float, e: float) -> np.ndarray:
+    """The worm's crawl with all three kinds of corner (§8.5); sequential because p moves."""
+    n = b.shape[0]
+    s = int(np.argmin(D))               # start on the straightest point
+    P = np.roll(b.astype(np.float64), -s, axis=0)
+    Dm = np.roll(D, -s)
+    out: list[int] = []
+    p = 0                               # the last reported corner (the start is the reference, not a corner)
+    acc = 0.0
+    run_best = -1
+    for m in range(n):                  # m is the worm's middle; its head is m + w
+        if Dm[m] > a:
+            if run_best < 0 or Dm[m] > Dm[run_best]:
+                run_best = m
+            continue
+        if run_best >= 0:               # a sharp run has ended: report its maximum
+            out.append(run_best)
+            p, acc, run_best = run_best, 0.0, -1
+            continue
+        if m > p + w:                   # the worm has left the last corner (head > p + 2w)
+            acc += Dm[m]
+            if acc > t:
+                out.append(m)
+                p, acc = m, 0.0
+                continue
+        head = m + w
+        if head - p >= 2 and head < n + p:
+            hp = head % n
+            o = P[((p + head) // 2) % n]
+            mid = 0.5 * (P[p] + P[hp])
+            if math.hypot(o[0] - mid[0], o[1] - mid[1]) > e:
+                out.append(m)
+                p, acc = m, 0.0
+    if run_best >= 0:
+        out.append(run_best)
+    idx = (np.array(sorted(set(out)), dtype=np.int64) + s) % n
+    idx.sort()
+    return _merge(idx, D, max(1, w // 2))
+
+
+def edges(boundary: np.ndarray, corner_idx: np.ndarray) -> list[Edge]:
+    """The edge list: consecutive corners joined by straight lines, closing the outline (§8.5)."""
+    b = np.asarray(boundary)
+    idx = [int(i) for i in corner_idx]
+    if len(idx) < 2:
+        return []
+    out = []
+    for i, j in zip(idx, idx[1:] + idx[:1]):
+        out.append(Edge(start=(int(b[i, 0]), int(b[i, 1])), end=(int(b[j, 0]), int(b[j, 1])), i0=i, i1=j))
+    return out
