@@ -59,16 +59,35 @@ def histogram(image: np.ndarray, step: int = 1, window: Window | None = None) ->
 def smooth(hist: np.ndarray, passes: int = 8) -> np.ndarray:
     """Gaussian smoothing of a histogram by *passes* repeated ¼·[1, 2, 1] averages (§8.2.3).
 
-    *passes* applications of the mask equal one binomial mask of width
-    2·passes + 1 (standard deviation √(passes/2) bins).  The ends are
-    replicated, so the total count is preserved except at the extreme bins.
+    *passes* applications of the mask are one binomial mask of width
+    2·passes + 1 (standard deviation √(passes/2) bins), so it is applied as one
+    convolution; the ends are extended with the end bins' values.  (The
+    thesis's shift-and-add trick made each pass cheap in C; here one
+    vectorised convolution is cheaper than *passes* of them.)
     """
-    h = np.asarray(hist, dtype=np.float32)
+    h = np.asarray(hist, dtype=np.float64)
     if passes <= 0:
         return h.copy()
-    for _ in range(passes):
-        p = np.empty(h.size + 2, dtype=np.float32)
-        p[1:-1] = h
-        p[0], p[-1] = h[0], h[-1]
+    return np.convolve(np.pad(h, passes, mode="edge"), _binomial(passes), mode="valid")
+
+
+def smooth_passes(hist: np.ndarray, passes: int = 8) -> np.ndarray:
+    """The same smoothing done literally, one ¼·[1, 2, 1] pass at a time (the reference for :func:`smooth`)."""
+    h = np.asarray(hist, dtype=np.float64)
+    for _ in range(max(passes, 0)):
+        p = np.concatenate(([h[0]], h, [h[-1]]))
         h = 0.25 * p[:-2] + 0.5 * p[1:-1] + 0.25 * p[2:]
     return h
+
+
+_BINOMIAL: dict[int, np.ndarray] = {}
+
+
+def _binomial(passes: int) -> np.ndarray:
+    k = _BINOMIAL.get(passes)
+    if k is None:
+        k = np.array([1.0])
+        for _ in range(passes):
+            k = np.convolve(k, _MASK.astype(np.float64))
+        _BINOMIAL[passes] = k
+    return k
