@@ -80,8 +80,8 @@ class Lamp:
     """
 
     position: tuple[float, float, float] = (300.0, 0.0, 1300.0)
-    ambient: float = 0.45
-    diffuse: float = 0.55
+    ambient: float = 0.35
+    diffuse: float = 0.65
 
     def light(self, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
         """The lighting factor (albedo multiplier) at world *points* with unit *normals* (both N×3)."""
@@ -115,7 +115,7 @@ class Sensor:
     """
 
     noise: float = 2.0
-    vignetting: float = 0.22
+    vignetting: float = 0.12
     agc_target: float = 48.0
     gain: tuple[float, float] = (0.7, 1.6)
     agc_tau: float = 0.3

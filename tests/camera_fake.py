@@ -33,13 +33,16 @@ def part_solids(spec: dict, cube: float = 30.0) -> list[Solid]:
 
 
 def hand_solids(x: float, y: float, z: float, yaw: float = 0.0, opening: float = 50.0) -> list[Solid]:
-    """A black hand whose fingertips end at height z, white tips, a green marker on top."""
+    """A black hand whose fingertips end at height z, white tips, a green marker on top.
+
+    As in ``sim.world``, the jaws close along the hand's y axis.
+    """
     h = Transform.xyz_rz(x, y, z, yaw)
-    out = [Solid(h @ Transform.trans(0, 0, 95), (70, 40, 50), "hand", "hand"),
-           Solid(h @ Transform.trans(0, 0, 122), (36, 36, 4), "marker", "hand")]
+    out = [Solid(h @ Transform.trans(0, 0, 95), (40, 70, 50), "hand", "hand"),
+           Solid(h @ Transform.trans(0, 0, 122), (24, 24, 4), "marker", "hand")]
     for s in (-1, 1):
-        out.append(Solid(h @ Transform.trans(s * (opening / 2 + 4), 0, 45), (8, 18, 50), "finger", "hand"))
-        out.append(Solid(h @ Transform.trans(s * (opening / 2 + 4), 0, 6), (8, 18, 12), "fingertip", "hand"))
+        out.append(Solid(h @ Transform.trans(0, s * (opening / 2 + 4), 45), (18, 8, 50), "finger", "finger"))
+        out.append(Solid(h @ Transform.trans(0, s * (opening / 2 + 4), 6), (18, 8, 12), "fingertip", "finger"))
     return out
 
 
