@@ -17,7 +17,7 @@ import re
 from dataclasses import dataclass
 from importlib import resources
 
-from lark import Lark, Token, Tree
+from lark import Lark, Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from somass.lang import ast
@@ -39,7 +39,9 @@ def grammar_text() -> str:
 
 @functools.cache
 def _lark() -> Lark:
-    return Lark(grammar_text(), parser="lalr", lexer="basic", propagate_positions=True,
+    from somass.lang.lexer import PlanLexer
+
+    return Lark(grammar_text(), parser="lalr", lexer=PlanLexer, propagate_positions=True,
                 start=["start", "line"], maybe_placeholders=True)
 
 
@@ -95,37 +97,77 @@ class _Bad(Exception):
         self.span, self.message = span, message
 
 
-# --- tree → AST ----------------------------------------------------------------
-class _Builder:
-    """Turns lark trees into AST nodes.  Unknown rules fail loudly (DESIGN §4)."""
+# --- tree → skeleton → AST -------------------------------------------------------
+# LALR parsing is deterministic on token *types*: two lines whose tokens have
+# the same types get trees of the same shape.  So each distinct shape is
+# parsed by lark once and kept as a *skeleton* — the tree with every leaf
+# replaced by the index of its token in the line — and the AST of any line of
+# that shape is built from the skeleton and the line's own tokens.  A plan
+# has few shapes (plan56 has about a dozen), so lark runs a few dozen times
+# rather than once per token; this is what brings a 10,000-line plan under
+# a second.  Node: (rule, first token index, last token index, children),
+# a child being a node, a token index, or None.
 
-    def __init__(self, line_offset: int = 0):
-        self.off = line_offset
+def _skeleton(tree, tokens, depth: int = 0):
+    """The skeleton of a lark tree over the line's *tokens* (scan tuples; positions relative to the line)."""
+    if depth > MAX_DEPTH + 20:
+        raise _Bad(Span.at(tokens[0][2], 1), f"expression nested too deeply (more than {MAX_DEPTH} levels)")
+    by_start = {t[3] - 1: i for i, t in enumerate(tokens)}
+    return _skel(tree, by_start, depth)
+
+
+def _skel(node, by_start, depth):
+    if node is None:
+        return None
+    if isinstance(node, Token):
+        return by_start[node.start_pos]
+    if depth > MAX_DEPTH + 20:
+        raise _TooDeep()
+    kids = tuple(_skel(c, by_start, depth + 1) for c in node.children)
+    m = node.meta
+    if getattr(m, "empty", True):
+        return (node.data, 0, 0, kids)
+    first = by_start[m.start_pos]
+    last = max(i for p, i in by_start.items() if p < m.end_pos)
+    return (node.data, first, last, kids)
+
+
+class _TooDeep(Exception):
+    pass
+
+
+class _Builder:
+    """Turns skeletons plus a line's tokens into AST nodes.  Unknown rules fail loudly (DESIGN §4)."""
+
+    def __init__(self, tokens):
+        self.toks = tokens  # (type, value, line, col, end_col)
 
     def span(self, node) -> Span:
-        if isinstance(node, Token):
-            return Span(node.line + self.off, node.column, node.end_line + self.off, node.end_column)
-        m = node.meta
-        if getattr(m, "empty", True):
-            return Span(self.off + 1, 1, self.off + 1, 1)
-        return Span(m.line + self.off, m.column, m.end_line + self.off, m.end_column)
+        if isinstance(node, int):
+            t = self.toks[node]
+            return Span(t[2], t[3], t[2], t[4])
+        a, b = self.toks[node[1]], self.toks[node[2]]
+        return Span(a[2], a[3], b[2], b[4])
 
-    def line(self, tree: Tree):
-        if tree.data != "line":
-            raise AssertionError(f"unexpected node {tree.data!r}")
-        if not tree.children or tree.children[0] is None:
+    def text(self, i: int) -> str:
+        return self.toks[i][1]
+
+    def line(self, node):
+        if node[0] != "line":
+            raise AssertionError(f"unexpected node {node[0]!r}")
+        kids = node[3]
+        if not kids or kids[0] is None:
             return None
-        return self.stmt(tree.children[0])
+        return self.stmt(kids[0])
 
-    def stmt(self, t: Tree):
-        k = t.data
+    def stmt(self, t):
+        k, c = t[0], t[3]
         sp = self.span(t)
-        c = t.children
         if k == "call":
             args = self.args(c[1]) if c[1] is not None else ()
-            return ast.Call(str(c[0]), args, sp, self.span(c[0]))
+            return ast.Call(self.text(c[0]), args, sp, self.span(c[0]))
         if k in ("assign", "set"):
-            return ast.Assign(ast.Var(str(c[0]), self.span(c[0])), self.expr(c[1], 0), sp, set=(k == "set"))
+            return ast.Assign(ast.Var(self.text(c[0]), self.span(c[0])), self.expr(c[1], 0), sp, set=(k == "set"))
         if k == "if_head":
             return _IfHead(self.expr(c[0], 0), sp)
         if k == "while_head":
@@ -136,45 +178,46 @@ class _Builder:
             return _End(sp)
         if k == "for_head":
             step = self.expr(c[3], 0) if c[3] is not None else None
-            return _ForHead(ast.Var(str(c[0]), self.span(c[0])), self.expr(c[1], 0), self.expr(c[2], 0), step, sp)
+            return _ForHead(ast.Var(self.text(c[0]), self.span(c[0])), self.expr(c[1], 0), self.expr(c[2], 0), step, sp)
         if k == "program":
             params: tuple[ast.Var, ...] = ()
             if c[1] is not None:
-                params = tuple(ast.Var(str(p), self.span(p)) for p in c[1].children)
-            return _ProgramHead(str(c[0]), params, sp)
+                params = tuple(ast.Var(self.text(p), self.span(p)) for p in c[1][3])
+            return _ProgramHead(self.text(c[0]), params, sp)
         if k == "end_program":
             return _EndProgram(sp)
         raise AssertionError(f"unknown statement node {k!r}")
 
-    def args(self, t: Tree) -> tuple[ast.Expr, ...]:
-        if t.data != "args":
-            raise AssertionError(f"unexpected node {t.data!r}")
-        return tuple(self.expr(a, 1) for a in t.children)
+    def args(self, t) -> tuple[ast.Expr, ...]:
+        if t[0] != "args":
+            raise AssertionError(f"unexpected node {t[0]!r}")
+        return tuple(self.expr(a, 1) for a in t[3])
 
     _BIN = {"compose": ":", "add": "+", "sub": "-", "mul": "*", "div": "/"}
 
     def expr(self, t, depth: int):
+        if isinstance(t, int):
+            raise AssertionError(f"unexpected token {self.toks[t][0]}")
         if depth > MAX_DEPTH:
             raise _Bad(self.span(t), f"expression nested too deeply (more than {MAX_DEPTH} levels)")
-        if isinstance(t, Token):
-            raise AssertionError(f"unexpected token {t.type}")
-        k, c, sp = t.data, t.children, self.span(t)
+        k, c = t[0], t[3]
+        sp = self.span(t)
         if k == "number":
-            v = float(c[0])
+            v = float(self.text(c[0]))
             if not math.isfinite(v):
-                raise _Bad(sp, f"number {str(c[0])!r} is too large")
+                raise _Bad(sp, f"number {self.text(c[0])!r} is too large")
             return ast.Num(v, sp)
         if k == "var":
-            return ast.Var(str(c[0]), sp)
+            return ast.Var(self.text(c[0]), sp)
         if k == "func":
-            args = tuple(self.expr(a, depth + 1) for a in c[1].children) if c[1] is not None else ()
-            return ast.Func(str(c[0]), args, sp, self.span(c[0]))
+            args = tuple(self.expr(a, depth + 1) for a in c[1][3]) if c[1] is not None else ()
+            return ast.Func(self.text(c[0]), args, sp, self.span(c[0]))
         if k in self._BIN:
             return ast.BinOp(self._BIN[k], self.expr(c[0], depth + 1), self.expr(c[1], depth + 1), sp)
         if k in ("neg", "pos"):
             return ast.Unary("-" if k == "neg" else "+", self.expr(c[0], depth + 1), sp)
         if k == "compare":
-            return ast.Compare(str(c[1]), self.expr(c[0], depth + 1), self.expr(c[2], depth + 1), sp)
+            return ast.Compare(self.text(c[1]), self.expr(c[0], depth + 1), self.expr(c[2], depth + 1), sp)
         if k in ("and_", "or_"):
             return ast.BoolOp(k[:-1].upper(), self.expr(c[0], depth + 1), self.expr(c[1], depth + 1), sp)
         if k == "not_":
@@ -325,52 +368,74 @@ def parse(text: str, path: str = "<plan>") -> ast.Program:
         diags.append(Diagnostic(path, span, msg, src))
 
     items: list = []
-    work = list(lines)  # what is handed to lark: a line nested too deeply is reported and left out
+    shapes = _shapes()
+    scan = _scanner().scan
     for i, src in enumerate(lines, start=1):
         if src.count("(") > MAX_DEPTH and _paren_depth(src) > MAX_DEPTH:
             diag(Span.at(i, 1, len(src)), f"parentheses nested too deeply (more than {MAX_DEPTH} levels)")
-            work[i - 1] = ""
-    body_text = "\n".join(work) + "\n"
-    try:
-        tree = _lark().parse(body_text, start="start")
-    except UnexpectedInput:
-        tree = None
-    if tree is not None:
-        b = _Builder(0)
-        for lt in tree.children:
+            continue
+        try:
+            tokens = scan(src + "\n", i)
+        except UnexpectedCharacters as e:
+            _report_line(src, i, diag, e)
+            continue
+        sig = tuple(t[0] for t in tokens)
+        skel = shapes.get(sig)
+        if skel is None:
             try:
-                item = b.line(lt)
-            except _Bad as bad:
-                diag(bad.span, bad.message)
-                continue
-            if item is not None:
-                items.append(item)
-    else:
-        for i, src in enumerate(work, start=1):
-            reserved = _RESERVED_TARGET.match(src)
-            if reserved and reserved.group(2).upper() in KEYWORDS:
-                word = reserved.group(2)
-                diag(Span.at(i, reserved.start(2) + 1, len(word)),
-                     f"'{word}' is a reserved word and cannot be used as a name")
-                continue
-            try:
-                lt = _lark().parse(src + "\n", start="line")
+                tree = _lark().parse(src + "\n", start="line")
             except UnexpectedInput as e:
-                ln, col, width, msg = _syntax_message(e)
-                diag(Span.at(i + ln - 1, col, width), msg)
+                _report_line(src, i, diag, e)
                 continue
             try:
-                item = _Builder(i - 1).line(lt)
+                skel = _skeleton(tree, tokens)
+            except (_TooDeep, RecursionError):
+                diag(Span.at(i, 1, len(src)), f"expression nested too deeply (more than {MAX_DEPTH} levels)")
+                continue
             except _Bad as bad:
                 diag(bad.span, bad.message)
                 continue
-            if item is not None:
-                items.append(item)
+            if len(shapes) < _MAX_SHAPES:
+                shapes[sig] = skel
+        try:
+            item = _Builder(tokens).line(skel)
+        except _Bad as bad:
+            diag(bad.span, bad.message)
+            continue
+        if item is not None:
+            items.append(item)
     program = _blocks(items, lines, path, diag)
     if diags:
         diags.sort(key=lambda d: (d.span.line, d.span.col))
         raise PlanError(diags)
     return program
+
+
+#: Shapes kept (bounded, so hostile input cannot grow the cache without limit).
+_MAX_SHAPES = 4096
+
+
+@functools.cache
+def _shapes() -> dict:
+    return {}
+
+
+@functools.cache
+def _scanner():
+    from somass.lang.lexer import PlanLexer
+
+    return PlanLexer(_lark().lexer_conf)
+
+
+def _report_line(src: str, i: int, diag, e: UnexpectedInput) -> None:
+    """Report one line's syntax error, with the friendliest message we have."""
+    reserved = _RESERVED_TARGET.match(src)
+    if reserved and reserved.group(2).upper() in KEYWORDS:
+        word = reserved.group(2)
+        diag(Span.at(i, reserved.start(2) + 1, len(word)), f"'{word}' is a reserved word and cannot be used as a name")
+        return
+    ln, col, width, msg = _syntax_message(e)
+    diag(Span.at(i + ln - 1, col, width), msg)
 
 
 def _blocks(items: list, lines: list[str], path: str, diag) -> ast.Program:

@@ -117,12 +117,26 @@ def test_stops_at_the_first_failure_with_line_and_module(src, line, module, frag
 
 
 def test_not_implemented_modules_stop_the_plan_and_say_so():
-    it = Interpreter(ctx(), registry=default_registry())
+    reg, _ = make_registry()
+
+    @behaviour("later", objective="lands in another issue", registry=reg)
+    def later(ctx):
+        raise NotImplementedYet("later")
+
+    it = Interpreter(ctx(), registry=reg)
     with pytest.raises(PlanFailure) as ei:
-        it.run(parse("CALL sinit()\nCALL zjustz(b4.get, 2)", "plan56.txt"))
-    assert ei.value.line == 1 and ei.value.module == "sinit"
+        it.run(parse("CALL look(centre)\nCALL later()\nCALL look(centre)", "plan.txt"))
+    assert ei.value.line == 2 and ei.value.module == "later"
     assert "not implemented yet" in ei.value.message
-    assert it.trace[0].result == {"failed": NotImplementedYet("sinit").reason}
+    assert it.trace[-1].result == {"failed": NotImplementedYet("later").reason}
+    assert len(it.trace) == 2
+
+
+def test_a_registered_plan56_module_is_dispatched_by_the_default_registry():
+    it = Interpreter(ctx(), registry=default_registry())
+    with pytest.raises(PlanFailure) as ei:  # our fake devices cannot do anything: whatever it is, it stops at line 1
+        it.run(parse("CALL zget(centre:RZ(0))\nCALL zput(centre)", "p.txt"))
+    assert ei.value.line == 1 and ei.value.module
 
 
 def test_cell_locations_and_constants_seed_the_variables():

@@ -37,7 +37,7 @@ def test_implementation_signature_follows_the_spec(name):
     assert names == ["ctx"] + [p.name for p in reg.spec.params]
 
 
-@pytest.mark.parametrize("name", sorted(set(EXPECTED) - {"zpcalc"}))  # others may have landed
+@pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_unimplemented_modules_say_so(name):
     reg = default_registry().lookup(name)
     n = len(reg.spec.params)
