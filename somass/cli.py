@@ -170,6 +170,55 @@ def show_cmd(shape: str, k: int, output: str) -> None:
     click.echo(f"wrote {output}")
 
 
+@cli.command("plan")
+@click.argument("shape", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
+              help="Write the plan here (default: print it).")
+@click.option("--acquire", type=click.Choice(["zpatget", "reach"]), default="zpatget", show_default=True,
+              help="How parts are acquired: SOMASS's sweeps, or the vision module reach (§4.8).")
+@click.option("--solution", "k", type=click.IntRange(min=1), default=None,
+              help="Plan only unique cover K (as 'somass solve' lists them) and its symmetric images.")
+@click.option("--cell", "cell_path", type=click.Path(dir_okay=False), default=None,
+              help="The cell file with the parts' presentations (default: plans/cells/default.toml).")
+def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_path: str | None) -> None:
+    """Plan the assembly of SHAPE: cover, stable order, grasps, regrasps, padding (§4.1.2); write the plan."""
+    from somass.planner.cellfile import CellFileError, default_cell_path, load_planner_cell
+    from somass.planner.emit import emit
+    from somass.planner.plan import plan_figure
+
+    fig = _load_shape_or_exit(shape)
+    try:
+        cell = load_planner_cell(cell_path or default_cell_path())
+    except CellFileError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    res = plan_figure(fig, cell, solution=k)
+    if res.plan is None:
+        if k is not None and res.covers_tried == 0:
+            click.echo(f"{shape}: error: --solution {k}, but the figure has fewer unique solutions", err=True)
+            raise SystemExit(EXIT_BAD_INPUT)
+        click.echo(f"{shape}: no buildable plan for {fig.name}: {res.explain()}", err=True)
+        raise SystemExit(EXIT_FAILED)
+    text = emit(res.plan, acquire=acquire, source=shape)
+    if output is None:
+        click.echo(text, nl=False)
+        return
+    import os
+    import tempfile
+
+    target = os.path.abspath(output)
+    try:  # write beside the target, then rename: never a half-written plan
+        fd, tmp = tempfile.mkstemp(prefix=".somass-plan-", dir=os.path.dirname(target) or ".")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, target)
+    except OSError as exc:
+        click.echo(f"{output}: error: cannot write the plan: {exc.strerror}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    click.echo(f"wrote {output}: {fig.name}, {len(res.plan.steps)} parts, "
+               f"{sum(len(s.route.regrasps) for s in res.plan.steps)} regrasps ({res.explain()})")
+
+
 # --- cell: render (issue 4) --------------------------------------------------
 
 
@@ -211,6 +260,65 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
 # --- execution: run (issue 5) -----------------------------------------------
 
 # --- vision (issue 6) --------------------------------------------------------
+
+
+def _window_option(ctx, param, value):
+    if value is None:
+        return None
+    try:
+        parts = [int(v) for v in value.split(",")]
+    except ValueError:
+        parts = []
+    if len(parts) != 4 or parts[2] <= 0 or parts[3] <= 0:
+        raise click.BadParameter(f"{value!r}: write x,y,w,h with whole numbers and w, h > 0")
+    return tuple(parts)
+
+
+@cli.command("vision")
+@click.argument("image", type=click.Path(dir_okay=True))
+@click.option("--window", callback=_window_option, default=None, metavar="X,Y,W,H",
+              help="Look only inside this region (pixels; coordinates stay the full image's).")
+@click.option("--method", type=click.Choice(["thesis", "otsu", "kittler"]), default="thesis", show_default=True,
+              help="Threshold selection: the thesis's valley (§8.2.3), Otsu, or Kittler–Illingworth.")
+@click.option("--threshold", type=click.IntRange(0, 254), default=None, help="Use this threshold instead.")
+@click.option("-k", "k", type=click.IntRange(min=0), default=3, show_default=True,
+              help="The start scan ignores objects not wider than k pixels (§8.3).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object: threshold and objects.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
+              help="Write the image with boundaries, corners and edges drawn.")
+def vision_cmd(image: str, window, method: str, threshold: int | None, k: int, as_json: bool,
+               output: str | None) -> None:
+    """Run the chapter-8 visual routines on IMAGE and show what the modules would see."""
+    import json
+
+    from somass.vision.annotate import ImageFileError, check_output, draw, read_image, summary, write_image
+    from somass.vision.pipeline import analyse
+
+    try:
+        if output:
+            check_output(output)
+        img = read_image(image)
+    except ImageFileError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    try:
+        scene = analyse(img, window=window, threshold=threshold, method=method, k=k)
+    except ValueError as exc:
+        click.echo(f"{image}: error: {exc}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    if output:
+        try:
+            write_image(output, draw(img, scene))
+        except ImageFileError as exc:
+            click.echo(str(exc), err=True)
+            raise SystemExit(EXIT_FAILED)
+    if as_json:
+        click.echo(json.dumps(scene.as_dict()))
+    else:
+        click.echo(summary(scene))
+        if output:
+            click.echo(f"wrote {output}")
+
 
 # --- experiments (issue 7) ---------------------------------------------------
 
