@@ -122,8 +122,11 @@ class Checker:
             n = len(spec.params)
             self.error(c.span, f"'{spec.plan_name}' takes {n} argument{'s' if n != 1 else ''} "
                                f"({names}), but {len(c.args)} {'is' if len(c.args) == 1 else 'are'} given")
-            for a in c.args:
-                self.expr(a)
+            # No argument checks against a mismatched list (they would cascade); variables passed in
+            # a written position are still taken as defined, so later lines are not blamed too.
+            for p, a in zip(spec.params, c.args):
+                if p.written and isinstance(a, ast.Var) and a.name.upper() not in RESERVED:
+                    self.env.setdefault(a.name.lower(), p.kind)
             return
         defines: list[tuple[str, Kind]] = []
         for i, (p, a) in enumerate(zip(spec.params, c.args), start=1):

@@ -84,8 +84,8 @@ class PlanLexer(Lexer):
                 if kind == "NAME":
                     kind = keywords.get(value.upper(), "NAME")
                 col = pos - line_start + 1
-                if kind == "_NL":
-                    yield Token(kind, value, pos, line, col, line, col + 1, end)
+                if kind == "_NL":  # as lark counts it: a newline ends at column 1 of the next line
+                    yield Token(kind, value, pos, line, col, line + 1, 1, end)
                 else:
                     yield Token(kind, value, pos, line, col, line, col + end - pos, end)
             if kind == "_NL":

@@ -100,3 +100,8 @@ def test_an_undefined_name_is_reported_once():
 
 def test_assignment_gives_the_variable_a_kind():
     assert "must be a transformation, not a real" in diags("p = 3\nCALL zget(p)")[0].message
+
+
+def test_a_wrong_arity_does_not_cascade():
+    ds = diags("CALL zpcalc(centre, b4.put)\nCALL zput(b4.put:RZ(0))")
+    assert len(ds) == 1 and "takes 7 arguments" in ds[0].message
