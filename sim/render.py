@@ -62,6 +62,16 @@ _FACE_AXIS = np.array([0, 0, 1, 1, 2, 2])
 _FACE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
 _SHIFT = 4                    # fixed-point bits for sub-pixel polygon vertices
 _ONE = float(1 << _SHIFT)
+_MATERIAL_INDEX = {m: i for i, m in enumerate(ALBEDO)}
+_WOOD = _MATERIAL_INDEX["wood"]
+_ALBEDO_BGR = np.array(list(ALBEDO.values()), dtype=float)
+_ALBEDO_GREY = _ALBEDO_BGR @ np.array([[0.114], [0.587], [0.299]])   # as grey() weighs them
+
+
+def _inside(polys: np.ndarray, w: int, h: int) -> np.ndarray:
+    """Which polygons (m×k×2, px) overlap the w×h image at all (their bounding box does)."""
+    lo, hi = polys.min(axis=1), polys.max(axis=1)
+    return (hi[:, 0] >= -1) & (hi[:, 1] >= -1) & (lo[:, 0] <= w) & (lo[:, 1] <= h)
 
 
 def grey(bgr) -> float:
@@ -166,6 +176,8 @@ class Renderer:
         self._bg_key: tuple | None = None
         self._bg: dict[int, np.ndarray] = {}
         self._tones: dict[str, float] = {}
+        self._shadow_colour = {1: (grey(CLOTH) * lamp.ambient,), 3: tuple(c * lamp.ambient for c in CLOTH)}
+        self._vig_level = float(vig[::8, ::8].mean()) / 255.0
         self.gain: float | None = None
         self.frames = 0
 
@@ -232,11 +244,14 @@ class Renderer:
         img = self._background(camera, ch)[y0:y0 + hh, x0:x0 + ww].copy()
         mask = self._mask[:hh, :ww]
         mask[:] = 0
-        wood = self._draw(cam, solids, img, mask, ch)
-        if wood:
-            sl = (slice(y0, y0 + hh), slice(x0, x0 + ww))
-            cv2.add(img, self._grain_pos[ch][sl], dst=img, mask=mask)
-            cv2.subtract(img, self._grain_neg[ch][sl], dst=img, mask=mask)
+        box = self._draw(cam, solids, img, mask, ch)
+        if box is not None:          # grain where wood was drawn, inside the wood's bounding box only
+            bx0, by0, bx1, by1 = box
+            win = (slice(by0, by1), slice(bx0, bx1))
+            sl = (slice(y0 + by0, y0 + by1), slice(x0 + bx0, x0 + bx1))
+            part, m = img[win], mask[win]
+            cv2.add(part, self._grain_pos[ch][sl], dst=part, mask=m)
+            cv2.subtract(part, self._grain_neg[ch][sl], dst=part, mask=m)
         return self._sense(img, x0, y0, ch, dt, full=window is None)
 
     def _clip(self, window) -> tuple[int, int, int, int]:
@@ -253,12 +268,12 @@ class Renderer:
             raise ValueError(f"window {window!r} lies outside the {w}x{h} image")
         return x, y, x1 - x, y1 - y
 
-    def _draw(self, cam: PinholeCamera, solids, img: np.ndarray, mask: np.ndarray, ch: int) -> bool:
-        """Shadows, then faces far to near; returns whether any wood was drawn."""
+    def _draw(self, cam: PinholeCamera, solids, img: np.ndarray, mask: np.ndarray, ch: int):
+        """Shadows, then faces far to near; returns the bounding box (x0, y0, x1, y1) of the wood drawn, or None."""
         solids = [s for s in solids if s.material in ALBEDO]
         n = len(solids)
         if n == 0:
-            return False
+            return None
         mats = np.stack([s.pose.matrix for s in solids])                    # n,4,4
         rot, ctr = mats[:, :3, :3], mats[:, :3, 3]
         half = np.array([s.size for s in solids], dtype=float) / 2.0         # n,3
@@ -266,20 +281,16 @@ class Renderer:
         cpos = cam.position
         lamp = self.lamp
         # --- cast shadows on the table (only from what stands below the lamp)
+        hh, ww = img.shape[:2]
         below = corners[:, :, 2].max(axis=1) < lamp.position[2] - 1.0
-        shade_cloth = lamp.ambient
         if below.any():
             sh = lamp.shadow_of(corners[below].reshape(-1, 3))
             uv = cam.project(sh).reshape(-1, 8, 2)
-            if ch == 1:
-                col_sh = (grey(CLOTH) * shade_cloth,)
-            else:
-                col_sh = tuple(c * shade_cloth for c in CLOTH)
-            for poly in uv:
-                if not np.isfinite(poly).all():
-                    continue
-                hull = cv2.convexHull((poly * _ONE).astype(np.int32))
-                cv2.fillConvexPoly(img, hull, col_sh, cv2.LINE_AA, _SHIFT)
+            seen = np.isfinite(uv).all(axis=(1, 2))
+            seen[seen] &= _inside(uv[seen], ww, hh)
+            col_sh = self._shadow_colour[ch]
+            for poly in (uv[seen] * _ONE).astype(np.int32):
+                cv2.fillConvexPoly(img, cv2.convexHull(poly), col_sh, cv2.LINE_AA, _SHIFT)
         # --- faces
         normals = rot[:, :, _FACE_AXIS].transpose(0, 2, 1) * _FACE_SIGN[None, :, None]     # n,6,3
         fc = ctr[:, None, :] + normals * half[:, _FACE_AXIS, None]                             # n,6,3
@@ -290,7 +301,7 @@ class Renderer:
         # drop faces that touch an equal, opposite face of the same owner (inside a part)
         vi, vf = np.nonzero(facing)
         if len(vi) == 0:
-            return False
+            return None
         owners = np.array([zlib.crc32(s.owner.encode()) for s in solids])
         area = np.stack([half[:, 1] * half[:, 2], half[:, 0] * half[:, 2], half[:, 0] * half[:, 1]], 1)[:, _FACE_AXIS]
         vfc, vn = fc[vi, vf], normals[vi, vf]
@@ -305,22 +316,34 @@ class Renderer:
         order = np.argsort(-dist, kind="stable")
         vi, vf = vi[order], vf[order]
         light = lamp.light(fc[vi, vf], normals[vi, vf])
-        polys = np.rint(uv[vi[:, None], _FACES[vf]] * _ONE).astype(np.int32)                # m,4,2
-        wood = False
-        for k in range(len(vi)):
-            s = solids[vi[k]]
-            alb = ALBEDO[s.material]
-            f = light[k]
-            if s.material == "wood":
-                f *= self._tone(s.owner)
-                wood = True
-            if ch == 1:
-                col = (grey(alb) * f,)
-            else:
-                col = (alb[0] * f, alb[1] * f, alb[2] * f)
-            cv2.fillConvexPoly(img, polys[k], col, cv2.LINE_AA, _SHIFT)
-            cv2.fillConvexPoly(mask, polys[k], 255 if s.material == "wood" else 0, cv2.LINE_8, _SHIFT)
-        return wood
+        polys = uv[vi[:, None], _FACES[vf]]                                                 # m,4,2
+        seen = _inside(polys, ww, hh)
+        vi, light, polys = vi[seen], light[seen], np.rint(polys[seen] * _ONE).astype(np.int32)
+        if len(vi) == 0:
+            return None
+        mat = np.array([_MATERIAL_INDEX[s.material] for s in solids])
+        is_wood = mat == _WOOD
+        gain = np.where(is_wood, [self._tone(s.owner) if w else 1.0 for s, w in zip(solids, is_wood)], 1.0)
+        albedo = (_ALBEDO_GREY if ch == 1 else _ALBEDO_BGR)[mat[vi]]
+        cols = (albedo * (light * gain[vi])[:, None]).tolist()
+        woods = is_wood[vi]
+        if not woods.any():
+            for poly, col in zip(polys, cols):
+                cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+            return None
+        first = int(np.argmax(woods))
+        wp = polys[woods]
+        lo = np.maximum(wp.min(axis=(0, 1)) // (1 << _SHIFT) - 1, 0)
+        hi = np.minimum(wp.max(axis=(0, 1)) // (1 << _SHIFT) + 2, (ww, hh))
+        for poly, col in zip(polys[:first], cols[:first]):
+            cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+        flags = np.where(woods, 255, 0).tolist()
+        for poly, col, flag in zip(polys[first:], cols[first:], flags[first:]):
+            cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+            cv2.fillConvexPoly(mask, poly, flag, cv2.LINE_8, _SHIFT)
+        if (hi <= lo).any():
+            return None
+        return int(lo[0]), int(lo[1]), int(hi[0]), int(hi[1])
 
     def _sense(self, img: np.ndarray, x0: int, y0: int, ch: int, dt: float | None, full: bool) -> np.ndarray:
         """Vignetting and automatic gain in one multiply, then the noise (§4.3: a CCD with AGC)."""
@@ -328,8 +351,7 @@ class Renderer:
         vig = self._vig[ch][y0:y0 + hh, x0:x0 + ww]
         s = self.sensor
         if full or self.gain is None:
-            sub = img[::8, ::8]
-            level = float(sub.mean()) * float(vig[::8, ::8].mean()) / 255.0
+            level = float(img[::8, ::8].mean()) * (self._vig_level if full else float(vig[::8, ::8].mean()) / 255.0)
             want = min(max(s.agc_target / max(level, 1.0), s.gain[0]), s.gain[1])
             if self.gain is None or dt is None:
                 self.gain = want

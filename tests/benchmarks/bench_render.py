@@ -1,0 +1,62 @@
+"""Frames per second of the renderer with the full sensor model (issue 4; DESIGN §6).
+
+Renders the default cell's start scene (seven parts, the hand, the edge, the
+regrasp table: what ``World.solids()`` gives) from the RTX camera's seeded
+placement, grey and colour, at 512×512 and 640×480, and windows of interest.
+Only the renderer is timed (no physics): the goal is ≥ 500 frames/s.
+
+    python tests/benchmarks/bench_render.py [--frames N] [--seed S]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from dataclasses import replace
+
+from sim.camera import PinholeCamera
+from sim.cell import build
+from sim.render import Renderer
+from sim.seeds import stream
+
+
+def rate(fn, n: int, repeats: int = 5) -> float:
+    """Frames/s over the best of *repeats* runs of n/repeats frames (the machine is shared)."""
+    fn()
+    k = max(1, n // repeats)
+    best = float("inf")
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for _ in range(k):
+            fn()
+        best = min(best, time.perf_counter() - t)
+    return k / best
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=1)
+    a = ap.parse_args()
+    cell = build(None, a.seed)
+    rig = cell.rig
+    solids = cell.world.solids()
+    lens = rig.camera.lens
+    optics = rig.optics
+    print(f"scene: {len(solids)} boxes; RTX camera {rig.placement.distance:.0f} mm from the hand, "
+          f"pitch {rig.placement.pitch:.1f} deg, f {rig.placement.focal:.0f} px")
+    for size in [(512, 512), (640, 480)]:
+        cam = PinholeCamera(lens.pose, lens.focal * size[0] / lens.size[0], size)
+        r = Renderer(size, optics.lamp, optics.camera.sensor, stream(a.seed, "bench"), a.seed)
+        for colour in (False, True):
+            fps = rate(lambda: r.render(cam, solids, colour=colour, dt=0.04), a.frames)
+            print(f"{size[0]}x{size[1]} {'colour' if colour else 'grey  '}: {fps:7.0f} frames/s  (goal >= 500)")
+        for win in [(200, 150, 200, 200), (240, 200, 40, 40)]:
+            fps = rate(lambda: r.render(cam, solids, window=win, dt=0.01), a.frames)
+            print(f"{size[0]}x{size[1]} window {win[2]}x{win[3]}: {fps:7.0f} frames/s")
+    # through the device: the clock advances and the physics runs for each frame period
+    fps = rate(lambda: rig.camera.grab(), a.frames // 4)
+    print(f"rig.camera.grab() incl. 40 ms of world physics per frame: {fps:.0f} grabs/s")
+
+
+if __name__ == "__main__":
+    main()
