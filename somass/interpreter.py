@@ -66,10 +66,11 @@ class TraceRecord:
     result: Any
     sim_time: float | None
     written: dict = field(default_factory=dict)
+    sim_end: float | None = None  #: the simulated time when the module returned
 
     def as_dict(self) -> dict:
         return {"line": self.line, "module": self.module, "args": self.args, "result": self.result,
-                "sim_time": self.sim_time, "written": self.written}
+                "sim_time": self.sim_time, "sim_end": self.sim_end, "written": self.written}
 
 
 class Interpreter:
@@ -229,7 +230,7 @@ class Interpreter:
 
     def _record(self, c: ast.Call, module: str, shown: list, result: Any, t0: float | None, args: list) -> None:
         written = {a.name: jsonable(self.vars.get(a.name.lower())) for a in args if isinstance(a, Ref)}
-        self.trace.append(TraceRecord(c.span.line, module, shown, result, t0, written))
+        self.trace.append(TraceRecord(c.span.line, module, shown, result, t0, written, self.now()))
 
 
 def run_plan(program: ast.Program, ctx: Context, symbols: Mapping[str, Any] | None = None,

@@ -76,7 +76,7 @@ def test_trace_records_module_args_result_and_time():
     t = [r.as_dict() for r in it.trace]
     json.dumps(t)  # JSON-able
     assert [r["module"] for r in t] == ["setloc", "bump"]
-    assert t[0]["line"] == 1 and t[0]["sim_time"] == 0.0 and t[1]["sim_time"] == 1.5
+    assert t[0]["line"] == 1 and t[0]["sim_time"] == 0.0 and t[0]["sim_end"] == 1.5 and t[1]["sim_time"] == 1.5
     assert t[0]["args"][0]["xyzyaw"] == [0.0, 300.0, 0.0, 0.0]
     assert t[0]["args"][1] == {"ref": "p", "value": None}
     assert t[0]["args"][2] == 4.0
