@@ -58,7 +58,7 @@ def test_bad_shapes_name_the_line(text, line, fragment):
 
 
 @pytest.mark.parametrize("text,line,fragment", BAD, ids=[b[2] for b in BAD])
-@pytest.mark.parametrize("command", ["solve", "show"])
+@pytest.mark.parametrize("command", ["solve", "plan", "show"])
 def test_cli_bad_shape_exits_2(tmp_path, text, line, fragment, command):
     f = tmp_path / "bad.shape"
     f.write_text(text)

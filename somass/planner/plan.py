@@ -1,0 +1,150 @@
+"""The planner's stepwise refinement, with backtracking (thesis §4.1.2).
+
+"The planning process is based upon stepwise refinement: it forms a complete
+general solution at one level, and then adds constraints, solves the
+consequent problems, and adds details to the plan to form the next level.
+If any stage fails it backtracks" (§4.1.2).  For every cover of the figure
+(stage 1, :mod:`somass.planner.solver`) — each unique cover and then its
+images under the figure's symmetries, which stand differently under gravity —
+the stages are tried in the thesis's order:
+
+2. a gravitationally stable order (:mod:`somass.planner.sequence`);
+3. put-down grasps with finger clearance;
+4. regrasps for the 5-DOF arm (:mod:`somass.planner.regrasp`);
+
+then padding (:mod:`somass.planner.padding`).  The first cover that passes
+every stage is the plan.  When none does, the result says how many covers
+each stage rejected, so the user learns *why* a figure cannot be built.
+"""
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+from somass.planner.cellfile import PlannerCell
+from somass.planner.padding import pads
+from somass.planner.pieces import BY_NAME, Cell
+from somass.planner.regrasp import Route, Table, reachable
+from somass.planner.sequence import PutGrasp, order, put_grasps
+from somass.planner.shape import Shape
+from somass.planner.solver import Cover
+
+NO_ORDER = "no stable order"
+NO_CLEARANCE = "no grasp clearance"
+NO_REGRASP = "no regrasp"
+NO_PADDING = "no padding"
+REASONS = (NO_ORDER, NO_CLEARANCE, NO_REGRASP, NO_PADDING)
+
+
+@dataclass(frozen=True)
+class PartPlan:
+    """Everything the plan says about one part."""
+
+    part: str
+    piece: str
+    cells: tuple[Cell, ...]    #: its target cells in the figure
+    grasp: PutGrasp            #: put-down grasp: grasped cube and hand yaw
+    route: Route               #: pick yaw and regrasps from its presentation
+    pad: tuple[int, int]       #: padding shift, in gaps, along x and y
+
+
+@dataclass(frozen=True)
+class Plan:
+    shape: Shape
+    cell: PlannerCell
+    solution: int              #: which unique cover (1-based), as ``somass solve`` lists them
+    image: int                 #: which of its images under the figure's symmetries (0: as listed)
+    steps: tuple[PartPlan, ...]
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    plan: Plan | None
+    covers_tried: int
+    tally: dict[str, int] = field(default_factory=dict)
+
+    def explain(self) -> str:
+        parts = [f"{n} {r}" for r, n in sorted(self.tally.items(), key=lambda kv: REASONS.index(kv[0]))]
+        return f"{self.covers_tried} cover(s) tried, rejected: " + (", ".join(parts) if parts else "none")
+
+
+def _table(cell: PlannerCell) -> Table:
+    return Table(cell.table_size[0] / 2 / cell.cube, cell.table_size[1] / 2 / cell.cube, cell.gap / cell.cube)
+
+
+def plan_cover(shape: Shape, cell: PlannerCell, cells_of: dict[str, tuple[Cell, ...]],
+               solution: int = 0, image: int = 0) -> tuple[Plan | None, str | None]:
+    """Stages 2–4 and padding for one cover (part id → cells).  Returns (plan, None) or (None, reason)."""
+    margin = cell.gap / cell.cube
+    if order(cells_of, margin, None) is None:
+        return None, NO_ORDER
+    geo = {p: put_grasps(cells) for p, cells in cells_of.items()}
+    if order(cells_of, margin, lambda p: geo[p]) is None:
+        return None, NO_CLEARANCE
+    table = _table(cell)
+    routes = {}
+    usable: dict[str, list[PutGrasp]] = {}
+    for p in cells_of:
+        pres = cell.presentations[p]
+        # One regrasp at most first; a second only for a part that needs it (upside down): cheaper.
+        for depth in (1, 2):
+            routes[p] = reachable(pres.cubes, pres.grasped, table, depth)
+            ok = [g for g in geo[p] if g.state in routes[p]]
+            if ok:
+                break
+        usable[p] = sorted(ok, key=lambda g: len(routes[p][g.state].regrasps))
+    steps = order(cells_of, margin, lambda p: usable[p])
+    if steps is None:
+        return None, NO_REGRASP
+    shifts = pads(cells_of)
+    if shifts is None:
+        return None, NO_PADDING
+    out = []
+    for s in steps:
+        pres = cell.presentations[s.part]
+        assert s.grasp is not None
+        out.append(PartPlan(s.part, pres.piece, cells_of[s.part], s.grasp, routes[s.part][s.grasp.state],
+                            shifts[s.part]))
+    return Plan(shape, cell, solution, image, tuple(out)), None
+
+
+def plan_figure(shape: Shape, cell: PlannerCell, solution: int | None = None) -> PlanResult:
+    """The first buildable cover of the figure (or of unique cover ``solution`` only), with the tally."""
+    cover = Cover(shape)
+    if solution is not None:
+        uniq = cover.unique(limit=solution)
+        if len(uniq) < solution:
+            return PlanResult(None, 0, {})
+        candidates = iter([(solution, uniq[solution - 1])])
+    else:
+        candidates = _lazily(cover)
+    tally: Counter = Counter()
+    tried = 0
+    part_of = {name: BY_NAME[name].part for name in BY_NAME}
+    for k, masks in candidates:
+        images = [masks]
+        first = True
+        i = 0
+        while i < len(images):
+            sol = cover.solution(images[i])
+            cells_of = {part_of[p.piece]: p.cells for p in sol.placements}
+            tried += 1
+            plan, why = plan_cover(shape, cell, cells_of, k, i)
+            if plan is not None:
+                return PlanResult(plan, tried, dict(tally))
+            tally[why] += 1
+            if first:  # only now pay for the orbit: most figures build from the cover as listed
+                images = cover.orbit(masks)
+                first = False
+            i += 1
+    return PlanResult(None, tried, dict(tally))
+
+
+def _lazily(cover: Cover):
+    """Unique covers numbered from 1: the first alone (most figures build from it), then all of them."""
+    first = cover.unique(limit=1)
+    if not first:
+        return
+    yield 1, first[0]
+    for k, masks in enumerate(cover.unique()[1:], start=2):
+        yield k, masks
