@@ -27,7 +27,7 @@ def tip_threshold(grey: np.ndarray, window: Window | None = None) -> int:
 
 
 def find_tip(grey: np.ndarray, window: Window, threshold: int | None = None, min_area: int = 4,
-             max_area: int | None = None, min_level: int = 150) -> Blob | None:
+             max_area: int | None = None, min_level: int = 90) -> Blob | None:
     """The fingertip in *window*: the lowest of the brightest qualifying blobs (appendix A), or None.
 
     Args:
@@ -35,7 +35,7 @@ def find_tip(grey: np.ndarray, window: Window, threshold: int | None = None, min
         window: (x, y, w, h) around one fingertip.
         threshold: grey level above which a pixel may be fingertip (default :func:`tip_threshold`).
         min_area, max_area: a fingertip's size in pixels.
-        min_level: a fingertip's mean grey level must reach this (white paint).
+        min_level: a fingertip's mean grey level must reach this (white paint, even on its shaded side).
     """
     t = tip_threshold(grey, window) if threshold is None else threshold
     blobs = [b for b in find_blobs(grey > t, grey, window=window, min_area=min_area, max_area=max_area)

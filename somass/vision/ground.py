@@ -91,8 +91,9 @@ def find_moving(ctx, a, b, window=None):
     returns="a somass.vision.pipeline.Scene: threshold and objects (Outline), largest first",
 )
 def get_blocks(ctx, image, window=None) -> Scene:
+    """The chapter-8 pipeline, with a 3×3 closing so the wood's dark grain does not notch the outlines."""
     try:
-        return analyse(image, window=window)
+        return analyse(image, window=window, close=3)
     except ValueError as exc:
         raise ModuleFailure("get-blocks", str(exc)) from None
 

@@ -23,7 +23,7 @@ from somass.vision.attributes import Attributes, attributes
 from somass.vision.corners import A_DEFAULT, W_DEFAULT, Edge, corner, edges
 from somass.vision.histogram import Window, histogram
 from somass.vision.threshold import select
-from somass.vision.trace import binarise, find_boundaries
+from somass.vision.trace import Binary, binarise, find_boundaries
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,10 +92,19 @@ def outline(boundary: np.ndarray, w: int = W_DEFAULT, a: float = A_DEFAULT,
     return Outline(boundary, attributes(boundary), idx, tuple(edges(boundary, idx)))
 
 
+def closed(binary: Binary, size: int) -> Binary:
+    """*binary* after a size×size morphological closing, its one-pixel border kept background."""
+    m = cv2.morphologyEx(binary.mask, cv2.MORPH_CLOSE, np.ones((size, size), np.uint8),
+                         borderType=cv2.BORDER_CONSTANT, borderValue=0)
+    m[0, :] = m[-1, :] = 0
+    m[:, 0] = m[:, -1] = 0
+    return Binary(m, binary.origin)
+
+
 def analyse(image: np.ndarray, window: Window | None = None, threshold: int | None = None,
             method: str = "thesis", step: int = 2, k: int = 3, w: int = W_DEFAULT,
             a: float = A_DEFAULT, t: float = math.inf, e: float = math.inf,
-            min_area: float = 0.0, max_objects: int | None = None) -> Scene:
+            min_area: float = 0.0, max_objects: int | None = None, close: int = 0) -> Scene:
     """Run the chapter-8 pipeline on a frame or a window of it.
 
     Args:
@@ -108,6 +117,10 @@ def analyse(image: np.ndarray, window: Window | None = None, threshold: int | No
         w, a, t, e: the corner filter's parameters (§8.5; thesis w=10, a=7, sharp only).
         min_area: drop objects with a smaller shoelace area (pixels²).
         max_objects: stop the scan after this many objects.
+        close: if > 1, a morphological closing of that size on the binary image
+            before the scan.  Not the thesis's: for wood whose dark grain falls
+            below the threshold and would notch the outline (the simulated
+            cell's parts).  0, the default, is the thesis's pipeline.
 
     Returns:
         a :class:`Scene`, objects largest first.
@@ -119,6 +132,8 @@ def analyse(image: np.ndarray, window: Window | None = None, threshold: int | No
     else:
         used = "given"
     binary = binarise(g, threshold, window)
+    if close > 1:
+        binary = closed(binary, close)
     found = []
     for b in find_boundaries(binary, k=k, max_objects=max_objects):
         o = outline(b, w, a, t, e)
