@@ -1,13 +1,705 @@
-"""Single-camera behavioural modules (thesis §4.4-4.6, §7.3, appendix A).
+"""Single-camera behavioural modules: ``reach`` and its hierarchy (thesis §4.4-4.8, §7.3, §7.6, appendix A).
 
 ``reach`` replaces ``zpatget`` in a SOMASS plan (§4.8): instead of sweeping
-the part to a known place, it looks for it and moves the hand to where it
-really is, and updates the plan's location so that ``zget`` picks it there.
-The exact meaning of every argument is in ``docs/module-arguments.md``.
+the part to a known place, it looks for it with one uncalibrated camera on a
+second robot (the RTX) that follows the hand, servoes the hand over it in
+image coordinates, and updates the plan's location so that ``zget`` picks the
+part where it really is (§7.3).  The exact meaning of its argument is in
+``docs/module-arguments.md``; how it works is in ``docs/reach.md``.
+
+Everything here learns about the world through the devices only: no camera
+pose, no calibration, no world model (§4.2).  What the modules know besides
+the plan's locations are constants of their own design: the height h of the
+approach plane (§4.4.3, h = 40 mm), the fingertip span, the meeting place of
+the hand and the camera (§4.8), and the speed, 10 mm/s (§4.8).
+
+Motions are asynchronous (DESIGN §5): "the hand moves while the camera
+follows it" is a loop that starts the motion and then grabs, processes and
+rotates until the hand stops.  Each frame advances the cell's clock.
+
+The image-plane servo's mathematics is in :mod:`somass.modules.single_servo`;
+the picture-level routines are in :mod:`somass.vision`.
 """
 from __future__ import annotations
 
-from somass.registry import NotImplementedYet, behaviour, param
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from somass.lang.values import Transform
+from somass.modules import single_servo as sv
+from somass.registry import ModuleFailure, behaviour, param
+from somass.vision.blobs import Blob, find_blobs
+from somass.vision.fingertips import find_tip, tip_threshold, track_fingertips
+from somass.vision.marker import find_hand_marker as _marker_blob
+from somass.vision.motion import changed, find_moving as _find_moving, subtract_pictures
+from somass.vision.pipeline import analyse, grey
+from somass.vision.threshold import otsu
+
+_FAMILY = "single"
+
+# --- constants of the modules' own design -------------------------------------
+H = 40.0                #: mm the hand descends to the approach plane, which is h above the part's top (§4.4.3)
+NEAR = 10.0             #: mm above the part's top where the hand ends (the "near point", §7.3)
+SPEED = 10.0            #: mm/s, the speed of reach's motions (§4.8)
+FINGER_THICKNESS = 8.0  #: mm: the fingertip centres are the jaw opening plus this apart
+TIP_WIDTH = 20.0        #: mm: the white fingertips' width along the hand's x axis
+MARKER = "green"        #: the colour of the hand marker (§4.5)
+FOLLOW_DT = 0.4         #: s between the two pictures head-follow differences (the thesis's ~2 Hz full frames, §8.7)
+TRACK_DT = 0.08         #: s per fingertip-tracking cycle (12.5 Hz for small windows, §6.9)
+PX_PER_DEG = 16.0       #: the head's empirical gain: image pixels per degree of pan or tilt (§7.3)
+MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remaining move is smaller
+MAX_MOVES = 10          #: hand-move-above gives up after this many moves
+MIN_TIP_AREA = 6        #: pixels: a smaller white blob is not a fingertip one can track (§4.7)
+MIN_TIP_SPAN = 24.0     #: pixels between the fingertips below which they are "too small in the image" (§4.7)
+MIN_ELEVATION = 12.0    #: degrees: a camera lower than this sees the approach plane nearly edge-on (§4.7)
+MIN_CONTRAST = 25       #: grey levels between the cloth and the part below which thresholding fails (§4.7)
+#: The meeting place in the hand's coordinates when the cell names none (the default cell's hand home,
+#: where the RTX's "home" aims; §4.8: "a predetermined position ... represented in the two robots").
+MEETING = Transform.xyz_rz(0.0, 300.0, 300.0, 0.0)
+
+
+# --- what the modules pass each other ------------------------------------------
+@dataclass(frozen=True)
+class Tips:
+    """The two fingertips in the image: left and right by image x (pixels)."""
+
+    left: Blob
+    right: Blob
+
+    @property
+    def mid(self) -> np.ndarray:
+        """The image of the tool point (the midpoint between the fingertips, §7.3)."""
+        return 0.5 * (np.asarray(self.left.centroid) + np.asarray(self.right.centroid))
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.asarray(self.right.centroid) - np.asarray(self.left.centroid)
+
+    @property
+    def span(self) -> float:
+        return float(np.linalg.norm(self.vector))
+
+
+@dataclass(frozen=True)
+class ImageEdge:
+    """A straight edge of the part's outline in the image (pixels)."""
+
+    start: tuple[float, float]
+    end: tuple[float, float]
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.asarray(self.end, float) - np.asarray(self.start, float)
+
+    @property
+    def midpoint(self) -> np.ndarray:
+        return 0.5 * (np.asarray(self.start, float) + np.asarray(self.end, float))
+
+    @property
+    def length(self) -> float:
+        return float(np.linalg.norm(self.vector))
+
+
+@dataclass(frozen=True)
+class PartView:
+    """What ``find-part`` saw: the top corner of the part below the hand and its two edges there.
+
+    ``edge`` is the one most parallel to the fingertips in the image (appendix
+    A); ``other`` is kept so that ``hand-approach`` can choose again once it
+    has estimated the image map T (the ±40° extension of §4.8).
+    """
+
+    corner: tuple[float, float]
+    edge: ImageEdge
+    other: ImageEdge | None
+    tips: Tips
+    threshold: int
+
+
+@dataclass
+class Servo:
+    """The state ``hand-approach`` carries between its steps, and what it counted."""
+
+    tips: Tips
+    T: np.ndarray | None = None
+    moves: int = 0                      #: hand-move-above moves in all
+    first_moves: int = 0                #: moves of the first hand-move-above
+    moves_to_2mm: int = 0               #: moves until the estimated error was under 2 mm (§4.7)
+    rotations: int = 0
+    recoveries: int = 0                 #: fingertip tracks lost and found again (hand-move-track-improve)
+    threshold: int = 0                  #: the fingertip threshold in use
+    log: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class ReachResult:
+    """What ``reach`` found: where the part's grasped cube is, and how many moves it took."""
+
+    x: float
+    y: float
+    yaw: float
+    moves: int
+    first_moves: int
+    moves_to_2mm: int
+    rotations: int
+    recoveries: int
+    elevation: float                    #: degrees, the camera's elevation as the module estimated it
+    edge: str                           #: which top edge was used: "fingertips" or "map" (changed by T)
+
+
+# --- small helpers on the devices ------------------------------------------------
+def _devices(ctx, module: str):
+    c = ctx.cell
+    if c.camera is None or c.head is None:
+        raise ModuleFailure(module, "the cell has no camera on a head (the RTX, §4.5)")
+    return c.hand, c.gripper, c.head, c.camera
+
+
+def _grey_frame(camera, window=None) -> np.ndarray:
+    return grey(camera.grab(window))
+
+
+def _size(camera) -> tuple[int, int]:
+    w, h = camera.size
+    return int(w), int(h)
+
+
+# --- visual ground modules that drive the camera -------------------------------------
+@behaviour(
+    "find-hand-marker",
+    objective="Locate the brightly coloured marker on the hand in a colour picture (its centroid).",
+    params=(),
+    assumptions=("the marker is in view and is the only saturated patch of its colour",),
+    failures=("no hand marker in view",),
+    section="§4.5, §7.3, appendix A", family=_FAMILY, level="ground",
+    returns="(x, y) image centroid of the marker",
+)
+def find_hand_marker(ctx) -> np.ndarray:
+    _, _, _, cam = _devices(ctx, "find-hand-marker")
+    blob = _marker_blob(cam.grab(colour=True), MARKER, min_area=6)
+    if blob is None:
+        raise ModuleFailure("find-hand-marker", "no hand marker in view")
+    return np.asarray(blob.centroid)
+
+
+@behaviour(
+    "find-fingertips",
+    objective="Locate the left and right fingertips: in two windows made from the difference picture, "
+              "the lowest white blobs.",
+    params=(param("w", "value", doc="the difference picture of find-hand (fingers closed vs open)"),
+            param("image", "value", doc="the picture with the fingers open")),
+    assumptions=("only the fingers changed between the two pictures", "the fingertips are white"),
+    failures=("fewer than two fingertips found", "the fingertips are too small in the image"),
+    section="§4.6, appendix A", family=_FAMILY, level="ground",
+    returns="Tips (left, right blobs)",
+)
+def find_fingertips(ctx, w, image) -> Tips:
+    g = grey(image)
+    moved = changed(w, 30, 1)
+    vals = g[moved > 0]
+    if vals.size < 2 * MIN_TIP_AREA:
+        raise ModuleFailure("find-fingertips", "the fingers did not show moving (nothing changed between the pictures)")
+    level = otsu(np.bincount(vals, minlength=256))       # the tips against the dark fingers and cloth
+    bright = (moved > 0) & (g > level)
+    blobs = [b for b in find_blobs(bright.astype(np.uint8), g) if b.area >= 2]
+    if len(blobs) < 2:
+        raise ModuleFailure("find-fingertips", f"found {len(blobs)} fingertip(s), expected 2")
+    two = sorted(blobs[:2], key=lambda b: b.centroid[0])
+    tips = []
+    for b in two:
+        x, y, bw, bh = b.bbox
+        win = (x - bw, y - bh, 3 * bw, 3 * bh)
+        t = find_tip(g, win, min_area=2, min_level=0)
+        tips.append(t if t is not None else b)
+    out = Tips(tips[0], tips[1])
+    if min(out.left.area, out.right.area) < MIN_TIP_AREA or out.span < MIN_TIP_SPAN:
+        raise ModuleFailure("find-fingertips", f"the fingertips are too small in the image "
+                                               f"({out.span:.0f} px apart, {min(out.left.area, out.right.area)} px): "
+                                               "a wide-angle lens or a camera too far away (§4.7)")
+    return out
+
+
+@behaviour(
+    "find-hand",
+    objective="Locate the hand by the difference of two pictures, fingers closed and fingers open.",
+    params=(),
+    assumptions=("the hand is empty and still, in view", "nothing else moves meanwhile"),
+    uses=("find-fingertips", "subtract-pictures", "take-picture"),
+    failures=("fewer than two fingertips found", "the fingertips are too small in the image"),
+    section="§4.6, §7.3, appendix A", family=_FAMILY, level="ground",
+    returns="Tips, with the fingers open",
+)
+def find_hand(ctx) -> Tips:
+    hand, gripper, _, cam = _devices(ctx, "find-hand")
+    hand.wait()
+    gripper.close()
+    gripper.wait()
+    closed = _grey_frame(cam)
+    gripper.open()
+    gripper.wait()
+    opened = _grey_frame(cam)
+    return find_fingertips(ctx, subtract_pictures(closed, opened), opened)
+
+
+def _track_window(tips: Tips, frame: tuple[int, int]) -> tuple[int, int, int, int]:
+    xs = [b.bbox[0] for b in (tips.left, tips.right)] + [b.bbox[0] + b.bbox[2] for b in (tips.left, tips.right)]
+    ys = [b.bbox[1] for b in (tips.left, tips.right)] + [b.bbox[1] + b.bbox[3] for b in (tips.left, tips.right)]
+    m = max(24, max(tips.left.bbox[2], tips.left.bbox[3], tips.right.bbox[2], tips.right.bbox[3]))
+    x0, y0 = max(0, int(min(xs)) - m), max(0, int(min(ys)) - m)
+    x1, y1 = min(frame[0], int(max(xs)) + m), min(frame[1], int(max(ys)) + m)
+    return (x0, y0, max(1, x1 - x0), max(1, y1 - y0))
+
+
+def _track_once(cam, tips: Tips, threshold: int) -> Tips | None:
+    size = _size(cam)
+    win = _track_window(tips, size)
+    full = _embed(cam, win, grey(cam.grab(win)))
+    box = tuple(int(max(24, 2.5 * max(b.bbox[2], b.bbox[3]))) for b in (tips.left,))
+    found = track_fingertips(full, (tips.left, tips.right), threshold, size=(box[0], box[0]), min_similarity=0.2)
+    if found is None:
+        return None
+    a, b = sorted(found, key=lambda t: t.centroid[0])
+    return Tips(a, b)
+
+
+@behaviour(
+    "camera-track-tips",
+    objective="Keep the fingertips located while the hand moves: small windows centred on each, "
+              "the most similar white blobs.",
+    params=(param("p", "value", doc="Tips: where the fingertips were"),
+            param("threshold", "value", doc="the fingertip threshold found once at the start (§8.7)")),
+    assumptions=("the hand moves slowly enough for the windows (10 mm/s, §4.8)", "the camera does not move"),
+    failures=("lost track of the fingertips",),
+    section="§4.6, §7.3, appendix A", family=_FAMILY, level="ground",
+    returns="Tips where the hand stopped, or None when the track is lost",
+)
+def camera_track_tips(ctx, p: Tips, threshold: int) -> Tips | None:
+    hand, _, _, cam = _devices(ctx, "camera-track-tips")
+    clock = ctx.cell.clock
+    tips = p
+    while True:
+        was_moving = hand.moving
+        clock.sleep(TRACK_DT * (1.0 - 1.0 / 16.0))
+        tips = _track_once(cam, tips, threshold)
+        if tips is None:
+            return None
+        if not was_moving:
+            return tips
+
+
+# --- the camera head ---------------------------------------------------------------
+def _rotate_towards(head, error: np.ndarray, gain: float = 0.8) -> None:
+    """Pan and tilt to move what is at *error* (pixels from the reference) to the reference (figure 7-1)."""
+    head.rotate(gain * float(error[0]) / PX_PER_DEG, gain * float(error[1]) / PX_PER_DEG)
+    head.wait()
+
+
+@behaviour(
+    "head-follow",
+    objective="Pan and tilt the camera to keep what moves (the hand) at the centre of the view while the hand moves.",
+    params=(),
+    assumptions=("the hand is in view and moving", "nothing else moves",
+                 "the hand does not move too fast to track (10 mm/s)"),
+    uses=("find-moving", "head-rotate"),
+    failures=("lost the moving hand",),
+    section="§4.5, §7.3, figure 7-1", family=_FAMILY, level="ground",
+)
+def head_follow(ctx) -> int:
+    hand, _, head, cam = _devices(ctx, "head-follow")
+    w, h = _size(cam)
+    ref = np.array([(w - 1) / 2.0, 0.35 * (h - 1)])
+    clock = ctx.cell.clock
+    steps, misses = 0, 0
+    while hand.moving:
+        a = _grey_frame(cam)
+        clock.sleep(FOLLOW_DT)
+        b = _grey_frame(cam)
+        mot = _find_moving(a, b, level=30, min_area=8)
+        if mot is None:
+            misses += 1
+            if misses > 5 and hand.moving:
+                raise ModuleFailure("head-follow", "lost the moving hand")
+            continue
+        misses = 0
+        _rotate_towards(head, np.asarray(mot.centroid) - ref)
+        steps += 1
+    return steps
+
+
+@behaviour(
+    "head-look-down",
+    objective="Pan and tilt until the hand marker sits at a reference point high in the view, "
+              "so that the part under the hand is in the middle (figure 7-2).",
+    params=(),
+    assumptions=("the hand marker is in view", "the hand is still"),
+    uses=("find-hand-marker", "head-rotate"),
+    failures=("no hand marker in view", "the marker did not settle at the reference point"),
+    section="§4.5, §7.3, figure 7-2", family=_FAMILY, level="ground",
+)
+def head_look_down(ctx) -> np.ndarray:
+    _, _, head, cam = _devices(ctx, "head-look-down")
+    w, h = _size(cam)
+    loc = np.array([(w - 1) / 2.0, 0.06 * (h - 1)])
+    for _ in range(8):
+        x = find_hand_marker(ctx)
+        err = x - loc
+        if float(np.hypot(*err)) < 0.04 * w:
+            return x
+        _rotate_towards(head, err)
+    raise ModuleFailure("head-look-down", "the hand marker did not settle at the reference point in 8 moves")
+
+
+# --- hand motions while the camera watches ------------------------------------------
+def _embed(cam, win, patch) -> np.ndarray:
+    size = _size(cam)
+    full = np.zeros((size[1], size[0]), np.uint8)
+    x, y = win[0], win[1]
+    full[y:y + patch.shape[0], x:x + patch.shape[1]] = patch
+    return full
+
+
+def _settle_tips(ctx, servo: Servo) -> None:
+    """Fix the fingertip threshold for the tracked moves to come (§8.7) and measure the tips with it.
+
+    The threshold is part way from the background to the dimmer tip, so that
+    tracking sees the same blobs it starts from.
+    """
+    _, _, _, cam = _devices(ctx, "camera-track-tips")
+    tips = servo.tips
+    win = _track_window(tips, _size(cam))
+    full = _embed(cam, win, grey(cam.grab(win)))
+    lo = float(np.median(full[win[1]:win[1] + win[3], win[0]:win[0] + win[2]]))
+    tip = min(tips.left.mean, tips.right.mean)
+    thr = int(round(lo + 0.45 * max(tip - lo, 1.0)))
+    found = []
+    for b in (tips.left, tips.right):
+        x, y, bw, bh = b.bbox
+        t = find_tip(full, (x - bw, y - bh, 3 * bw, 3 * bh), threshold=thr, min_area=2, min_level=0)
+        found.append(t if t is not None else b)
+    servo.tips = Tips(*sorted(found, key=lambda t: t.centroid[0]))
+    servo.threshold = thr
+
+
+@behaviour(
+    "hand-move-track",
+    objective="Move the hand by m and keep tracking the fingertips; if the track is lost, stop, "
+              "find the hand again and carry on (hand-move-track-improve, §7.6).",
+    params=(param("m", "value", doc="(dx, dy, dz) mm in the arm's base frame"),
+            param("servo", "value", doc="the Servo state: the fingertips at the start")),
+    assumptions=("the camera does not move", "the fingertips are in view"),
+    uses=("hand-move-track-improve",),
+    failures=("lost track of the fingertips and could not find the hand again",),
+    section="§7.3, §7.6, appendix A", family=_FAMILY, level="ground",
+    returns="Tips where the hand stopped",
+)
+def hand_move_track(ctx, m, servo: Servo) -> Tips:
+    return hand_move_track_improve(ctx, m, servo)
+
+
+@behaviour(
+    "hand-move-track-improve",
+    objective="hand-move-track that survives a lost track: stop the hand, locate it again with find-hand, "
+              "and finish the move.",
+    params=(param("m", "value", doc="(dx, dy, dz) mm in the arm's base frame"),
+            param("servo", "value", doc="the Servo state: the fingertips at the start")),
+    assumptions=("the camera does not move", "the hand is empty (find-hand closes the fingers)"),
+    uses=("camera-track-tips", "find-hand", "hand-stop"),
+    failures=("lost track of the fingertips 3 times in one move",),
+    section="§7.6", family=_FAMILY, level="ground",
+    returns="Tips where the hand stopped",
+)
+def hand_move_track_improve(ctx, m, servo: Servo) -> Tips:
+    hand, _, _, cam = _devices(ctx, "hand-move-track")
+    start = hand.here()
+    goal = start.position + np.asarray(m, dtype=float)
+    hand.move(*(float(v) for v in m))
+    for _ in range(3):
+        tips = camera_track_tips(ctx, servo.tips, servo.threshold)
+        if tips is not None:
+            servo.tips = tips
+            return tips
+        # §7.6: lost track — stop, find the hand again, continue the previous motion
+        hand.stop()
+        servo.recoveries += 1
+        servo.tips = find_hand(ctx)
+        _settle_tips(ctx, servo)
+        rest = goal - np.asarray(hand.here().position)
+        if float(np.linalg.norm(rest)) < 1e-3:
+            return servo.tips
+        hand.move(*(float(v) for v in rest))
+    raise ModuleFailure("hand-move-track", "lost track of the fingertips 3 times in one move")
+
+
+@behaviour(
+    "hand-move-above",
+    objective="Servo the hand in the approach plane until the midpoint of its fingertips is at dest in the image: "
+              "move by T⁻¹v, observe the move, update T (equations 4.1-4.5).",
+    params=(param("dest", "value", doc="(x, y) image point"),
+            param("servo", "value", doc="the Servo state: fingertips and the current estimate of T")),
+    assumptions=("the camera does not move", "T is a fair first estimate (from the fingertip vector)"),
+    uses=("hand-move-track",),
+    failures=("did not converge in 10 moves",),
+    section="§4.4.1, §4.4.2, appendix A", family=_FAMILY, level="ground",
+    returns="the number of moves made",
+)
+def hand_move_above(ctx, dest, servo: Servo) -> int:
+    dest = np.asarray(dest, dtype=float)
+    moves, within2 = 0, None
+    for _ in range(MAX_MOVES + 1):
+        v = dest - servo.tips.mid
+        m = np.linalg.solve(servo.T, v)
+        err = float(np.linalg.norm(m))
+        if within2 is None and err < 2.0:
+            within2 = moves
+        if err < MOVE_TOL:
+            break
+        if moves == MAX_MOVES:
+            raise ModuleFailure("hand-move-above", f"did not converge in {MAX_MOVES} moves "
+                                                   f"(still {float(np.linalg.norm(v)):.1f} px from the goal)")
+        n = float(np.linalg.norm(m))
+        if n > 60.0:
+            m = m * (60.0 / n)
+        before = servo.tips.mid
+        hand_move_track(ctx, (float(m[0]), float(m[1]), 0.0), servo)
+        seen = servo.tips.mid - before
+        moves += 1
+        predicted = servo.T @ m
+        if moves == 1 and float(seen @ predicted) < 0:
+            servo.T = -servo.T          # the camera looks from the other side: the first estimate's sign was wrong
+        servo.T = sv.update(servo.T, m, seen)
+    servo.moves += moves
+    servo.moves_to_2mm = servo.moves_to_2mm or (within2 if within2 is not None else moves)
+    return moves
+
+
+@behaviour(
+    "hand-rotate-to-parallel",
+    objective="Rotate the hand until its fingertip line is parallel to the part's edge, tracking the fingertips.",
+    params=(param("edge", "value", doc="ImageEdge: the part's top edge"),
+            param("servo", "value", doc="the Servo state (T maps approach-plane directions to the image)")),
+    assumptions=("the hand is empty, above the part", "the camera does not move"),
+    uses=("hand-rotate", "camera-track-tips"),
+    failures=("not parallel after 8 rotations",),
+    section="§4.4.2, §7.3, figure 7-3, appendix A", family=_FAMILY, level="ground",
+    returns="the rotation made in all (degrees)",
+)
+def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
+    hand, _, _, _ = _devices(ctx, "hand-rotate-to-parallel")
+    e = sv.plane_direction(servo.T, edge.vector)
+    total = 0.0
+    for _ in range(8):
+        t = sv.plane_direction(servo.T, servo.tips.vector)
+        dr = sv.line_angle(t, e)
+        if abs(dr) < 0.4:
+            return total
+        dr = max(-25.0, min(25.0, dr))
+        hand.rotate(dr)
+        tips = camera_track_tips(ctx, servo.tips, servo.threshold)
+        if tips is None:
+            hand.wait()
+            servo.recoveries += 1
+            servo.tips = find_hand(ctx)
+            _settle_tips(ctx, servo)
+            tips = servo.tips
+        servo.tips = tips
+        servo.rotations += 1
+        total += dr
+    raise ModuleFailure("hand-rotate-to-parallel", "not parallel to the edge after 8 rotations")
+
+
+# --- the part ----------------------------------------------------------------------------
+def _top_edges(outline, corner_i: int) -> tuple[ImageEdge, ImageEdge] | None:
+    ends = [tuple(map(float, outline.corners[corner_i]))]
+    k = len(outline.corners)
+    if k < 3:
+        return None
+    c = outline.corners
+    before = tuple(map(float, c[(corner_i - 1) % k]))
+    after = tuple(map(float, c[(corner_i + 1) % k]))
+    return ImageEdge(ends[0], before), ImageEdge(ends[0], after)
+
+
+@behaviour(
+    "find-part",
+    objective="Look for a part underneath the hand and return its top edge: find the hand, threshold a window "
+              "below it, take the object nearest the hand, its top corner and the edge there most parallel "
+              "to the fingertips; up to 3 tries.",
+    params=(),
+    assumptions=("the camera aims at the part (head-look-down)", "the part is near the hand and does not overlap "
+                 "other parts in the picture", "the part stands out from the dark table"),
+    uses=("find-hand", "get-blocks"),
+    failures=("no good edge below the hand in 3 tries", "low contrast: the part does not stand out from the table"),
+    section="§4.3, §4.6, §4.8, §7.3, appendix A", family=_FAMILY, level="ground",
+    returns="PartView (top corner, the chosen edge and the other edge at the corner)",
+)
+def find_part(ctx) -> PartView:
+    _, _, _, cam = _devices(ctx, "find-part")
+    W, Hh = _size(cam)
+    cube = ctx.cube
+    why = "nothing below the hand"
+    for _attempt in range(3):
+        tips = find_hand(ctx)
+        s = tips.span / (ctx.cell.gripper.width + FINGER_THICKNESS)      # px per mm at the hand
+        mid = tips.mid
+        bottom = max(tips.left.bbox[1] + tips.left.bbox[3], tips.right.bbox[1] + tips.right.bbox[3])
+        x0 = int(max(0, mid[0] - 85 * s))
+        x1 = int(min(W, mid[0] + 85 * s))
+        y0 = int(max(0, bottom + 4 * s))
+        y1 = int(min(Hh, mid[1] + 220 * s))
+        if x1 - x0 < 8 or y1 - y0 < 8:
+            why = "the view below the hand is outside the picture"
+            continue
+        win = (x0, y0, x1 - x0, y1 - y0)
+        g = _grey_frame(cam)
+        sub = g[y0:y1, x0:x1]
+        lo, hi = np.percentile(sub, (50, 99))
+        if hi - lo < MIN_CONTRAST:
+            raise ModuleFailure("find-part", f"low contrast: the part does not stand out from the table "
+                                             f"({hi - lo:.0f} grey levels)")
+        scene = analyse(g, window=win, min_area=(0.3 * cube * s) ** 2)
+        best, best_d = None, math.inf
+        for o in scene.objects:
+            if len(o.corners) < 3:
+                continue
+            ys = o.boundary[:, 1]
+            if int(ys.min()) <= y0 + 1:           # cut by the window: another part behind, or the hand
+                continue
+            i = int(np.argmin(o.corners[:, 1]))
+            top = o.corners[i].astype(float)
+            dist = abs(top[0] - mid[0]) + 0.5 * abs(top[1] - (mid[1] + 60 * s))
+            if dist < best_d:
+                best, best_d, best_i = o, dist, i
+        if best is None:
+            why = "no object below the hand"
+            continue
+        pair = _top_edges(best, best_i)
+        if pair is None:
+            why = "the object below the hand has no corners"
+            continue
+        u = tips.vector
+        def tilt(e: ImageEdge) -> float:
+            return abs(sv.line_angle(u, e.vector))
+        a, b = sorted(pair, key=tilt)
+        if not (0.35 * cube * s <= a.length <= 1.8 * cube * s) or tilt(a) > 60.0:
+            why = f"no good edge (length {a.length:.0f} px, {tilt(a):.0f}° from the fingertips)"
+            continue
+        good_b = 0.35 * cube * s <= b.length <= 1.8 * cube * s
+        return PartView(tuple(best.corners[best_i].astype(float)), a, b if good_b else None, tips, scene.threshold)
+    raise ModuleFailure("find-part", f"no good edge below the hand in 3 tries ({why})")
+
+
+# --- the strategy ------------------------------------------------------------------------
+@behaviour(
+    "meeting",
+    objective="Bring the hand and the camera to their meeting place and check that the camera sees the hand.",
+    params=(),
+    assumptions=("the meeting place is known to both robots in their own frames (§4.8)",),
+    uses=("hand-move-to", "head-move-to", "find-hand-marker"),
+    failures=("the camera cannot see the hand marker",),
+    section="§4.8, §7.3, appendix A", family=_FAMILY, level="ground",
+)
+def meeting(ctx) -> np.ndarray:
+    hand, _, head, _ = _devices(ctx, "meeting")
+    hand.move_to(ctx.cell.locations.get("meeting", MEETING))
+    head.move_to("home")
+    hand.wait()
+    head.wait()
+    try:
+        return find_hand_marker(ctx)
+    except ModuleFailure:
+        raise ModuleFailure("meeting", "the camera cannot see the hand marker at the meeting place") from None
+
+
+@behaviour(
+    "head-follow-hand-to",
+    objective="Move the hand to above p while the camera follows it, then aim the camera at the part below the hand.",
+    params=(param("p", "transform", "in", "the part's nominal location"),),
+    assumptions=("the camera sees the hand at the start (meeting)",),
+    uses=("find-hand-marker", "hand-move-to", "head-follow", "head-look-down"),
+    failures=("lost the moving hand", "no hand marker in view"),
+    section="§4.5, §7.3, appendix A", family=_FAMILY,
+)
+def head_follow_hand_to(ctx, p: Transform) -> None:
+    hand, _, _, _ = _devices(ctx, "head-follow-hand-to")
+    find_hand_marker(ctx)
+    x, y, z = p.position
+    hand.move_to(Transform.xyz_rz(x, y, z + 2 * H, p.yaw))
+    head_follow(ctx)
+    hand.wait()
+    head_look_down(ctx)
+
+
+@behaviour(
+    "hand-approach",
+    objective="Move the hand close to the part's top edge: down h, servo to the approach point, rotate parallel "
+              "to the edge, down near the part, servo to the near point.",
+    params=(param("edge", "value", doc="PartView from find-part"),),
+    assumptions=("the hand is 2h above the part's top", "the camera does not move", "the part's height is known"),
+    uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel"),
+    failures=("the camera is near the horizontal", "hand-move-above did not converge"),
+    section="§4.4.1, §7.3, figure 4-10, appendix A", family=_FAMILY, level="ground",
+    returns="ReachResult: the hand's final x, y, yaw and the grasped cube's centre",
+)
+def hand_approach(ctx, view: PartView) -> ReachResult:
+    hand, gripper, _, cam = _devices(ctx, "hand-approach")
+    servo = Servo(view.tips)
+    _settle_tips(ctx, servo)
+    # down half the height: the image of a known vertical move (§4.4.1, hand-move-down-half)
+    m0 = servo.tips.mid
+    hand_move_track(ctx, (0.0, 0.0, -H), servo)
+    down = servo.tips.mid - m0
+    span = gripper.width + FINGER_THICKNESS
+    view_el = sv.elevation(servo.tips.vector, span, down, H)
+    if view_el.degrees < MIN_ELEVATION:
+        raise ModuleFailure("hand-approach", f"the camera is near the horizontal (about {view_el.degrees:.0f}° "
+                                             "down): the approach plane is seen edge-on (§4.7)")
+    yaw = hand.here().yaw
+    servo.T = sv.first_estimate(servo.tips.vector, span, view_el, yaw)
+    # choose the edge again through T: the ±40° extension (figure 4-15)
+    edge, chose = view.edge, "fingertips"
+    if view.other is not None:
+        ay = sv.hand_axes(yaw)[1]
+        ta = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.edge.vector)))
+        tb = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.other.vector)))
+        if tb < ta:
+            edge, chose = view.other, "map"
+    a = edge.midpoint - down                       # the approach point: h above the edge's midpoint
+    servo.first_moves = hand_move_above(ctx, a, servo)
+    hand_rotate_to_parallel(ctx, edge, servo)
+    # down close to the near point, then servo to it
+    m1 = servo.tips.mid
+    hand_move_track(ctx, (0.0, 0.0, -(H - NEAR)), servo)
+    down2 = servo.tips.mid - m1
+    b = edge.midpoint - down2 * (NEAR / (H - NEAR))
+    hand_move_above(ctx, b, servo)
+    # The servo put the centre of the fingertips' *visible* faces over the edge's midpoint; the tool
+    # point is behind it, as seen from the camera (the hand's own geometry).  The grasped cube's
+    # centre is then half a cube inward from the edge: the side the camera is on.
+    here = hand.here()
+    ax, ay = sv.hand_axes(here.yaw)
+    toward = sv.plane_direction(servo.T, np.array([0.0, 1.0]))        # image-down: towards the camera
+    edge_mid = np.asarray(here.position[:2]) + sv.visible_tip_offset(toward, ax, ay, TIP_WIDTH, FINGER_THICKNESS)
+    inward = ax if float((servo.T @ ax)[1]) > 0 else -ax
+    cx, cy = edge_mid + 0.5 * ctx.cube * inward
+    return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
+                       servo.rotations, servo.recoveries, view_el.degrees, chose)
+
+
+def reach_run(ctx, p: Transform) -> ReachResult:
+    """``reach``'s strategy (§7.3), returning what it found; :func:`reach` writes it back into the plan."""
+    hand = ctx.cell.hand
+    speed = hand.speed
+    try:
+        meeting(ctx)
+        hand.speed = SPEED
+        head_follow_hand_to(ctx, p)
+        view = find_part(ctx)
+        result = hand_approach(ctx, view)
+    finally:
+        hand.speed = speed
+    return replace(result, yaw=sv.nearest_yaw(result.yaw, p.yaw))
 
 
 @behaviour(
@@ -15,14 +707,23 @@ from somass.registry import NotImplementedYet, behaviour, param
     objective="Move the hand to the nominal position of part p, locate the part with the camera, "
               "then move the hand to it; update p to where the part really is.",
     params=(param("p", "transform", "inout", "the part's nominal location; updated to its observed location"),),
-    assumptions=("the part lies within ±30 mm and ±15° of p (§4.8)",
+    assumptions=("the part lies within ±30 mm and ±40° of p (§4.8; the thesis's limit was ±15°)",
                  "the camera can see the hand at the meeting place",
-                 "the part stands out from the dark table"),
+                 "the part stands out from the dark table",
+                 "the camera looks at the fingers roughly head-on, from the hand's −x side (§4.4)"),
     uses=("meeting", "head-follow-hand-to", "find-part", "hand-approach"),
     failures=("meeting: the camera cannot see the hand marker",
-              "find-part: no good edge below the hand in 3 tries"),
+              "find-part: no good edge below the hand in 3 tries",
+              "find-part: low contrast",
+              "find-fingertips: the fingertips are too small in the image",
+              "hand-approach: the camera is near the horizontal"),
     section="§4.4-4.6, §7.3, appendix A",
-    family="single",
+    family=_FAMILY,
 )
 def reach(ctx, p):
-    raise NotImplementedYet("reach")
+    nominal = p.get()
+    r = reach_run(ctx, nominal)
+    x, y, z = nominal.position
+    p.set(Transform.xyz_rz(r.x, r.y, z, r.yaw))
+    ctx.log(f"reach: part at x {r.x:.1f} y {r.y:.1f} yaw {r.yaw:.1f} after {r.moves} moves")
+    return r
