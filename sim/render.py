@@ -52,7 +52,7 @@ ALBEDO: dict[str, tuple[int, int, int]] = {
     "robot": (85, 90, 95),
     "white": (245, 245, 245),
 }
-CLOTH = (44, 42, 42)
+CLOTH = (36, 34, 34)
 WALL = (25, 25, 25)          # what a ray that misses the table sees (the room, far and dim)
 
 # A box's corners (sim.solid.Solid.corners order: bit 0 +x, bit 1 +y, bit 2 +z) and faces.
@@ -120,14 +120,14 @@ class Sensor:
     fraction of light lost at the image corners; ``agc_target``: the mean
     grey level the automatic gain steers to, within ``gain`` limits, with time
     constant ``agc_tau`` seconds; ``grain``: sd of the wood grain (grey
-    levels); ``weave``: sd of the cloth's texture; ``tone``: the ± spread of a
+    levels at mid-grey: it multiplies, so dark faces vary less); ``weave``: sd of the cloth's texture; ``tone``: the ± spread of a
     part's wood tone.
     """
 
     noise: float = 2.0
     vignetting: float = 0.12
-    agc_target: float = 48.0
-    gain: tuple[float, float] = (0.7, 1.6)
+    agc_target: float = 40.0
+    gain: tuple[float, float] = (0.7, 1.3)
     agc_tau: float = 0.3
     grain: float = 16.0
     weave: float = 1.2
@@ -162,11 +162,9 @@ class Renderer:
         streaks = cv2.GaussianBlur(g, (0, 0), sigmaX=12.0, sigmaY=0.7)
         g = streaks / max(float(streaks.std()), 1e-6) + 0.4 * g
         g *= sensor.grain / max(float(g.std()), 1e-6)
-        gi = np.rint(g).astype(np.int16)
-        self._grain_pos = {1: np.clip(gi, 0, 255).astype(np.uint8)}
-        self._grain_neg = {1: np.clip(-gi, 0, 255).astype(np.uint8)}
-        self._grain_pos[3] = cv2.merge([self._grain_pos[1]] * 3)
-        self._grain_neg[3] = cv2.merge([self._grain_neg[1]] * 3)
+        # multiplicative: 128 is ×1, so the grain is ``grain`` levels at mid-grey and less on dark faces
+        mul = np.clip(np.rint(128.0 + g), 0, 255).astype(np.uint8)
+        self._grain = {1: mul, 3: cv2.merge([mul] * 3)}
         self._weave = rng.normal(0.0, sensor.weave, (h, w)).astype(np.float32)
         yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
         r2 = ((xx - (w - 1) / 2) ** 2 + (yy - (h - 1) / 2) ** 2) / (((w - 1) / 2) ** 2 + ((h - 1) / 2) ** 2)
@@ -250,8 +248,7 @@ class Renderer:
             win = (slice(by0, by1), slice(bx0, bx1))
             sl = (slice(y0 + by0, y0 + by1), slice(x0 + bx0, x0 + bx1))
             part, m = img[win], mask[win]
-            cv2.add(part, self._grain_pos[ch][sl], dst=part, mask=m)
-            cv2.subtract(part, self._grain_neg[ch][sl], dst=part, mask=m)
+            cv2.copyTo(cv2.multiply(part, self._grain[ch][sl], scale=1.0 / 128.0), m, part)
         return self._sense(img, x0, y0, ch, dt, full=window is None)
 
     def _clip(self, window) -> tuple[int, int, int, int]:

@@ -28,7 +28,7 @@ def renderer(seed=1, lamp=SIDE_LAMP, sensor=Sensor(), size=(512, 512)):
 
 def smoothed_histogram(img):
     h = np.bincount(img.ravel(), minlength=256).astype(float)
-    return cv2.GaussianBlur(h.reshape(1, -1), (0, 0), 2.0).ravel()
+    return cv2.GaussianBlur(h.reshape(1, -1), (0, 0), 1.2).ravel()
 
 
 # --- §4.6: the histogram has three parts --------------------------------------
