@@ -62,14 +62,19 @@ def decompose(loc: Transform) -> tuple[float, float, float, float, float]:
 
 
 def _pose(x, y, z, yaw, pitch) -> Transform:
-    return Transform.xyz_rz(x, y, z, yaw) @ Transform.ry(pitch)
+    """``TRANS(x, y, z):RZ(yaw):RY(pitch)``, built in one go (it runs every physics step)."""
+    cz, sz = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+    cp, sp = math.cos(math.radians(pitch)), math.sin(math.radians(pitch))
+    return Transform(np.array([[cz * cp, -sz, cz * sp, x], [sz * cp, cz, sz * sp, y],
+                               [-sp, 0.0, cp, z], [0.0, 0.0, 0.0, 1.0]]))
 
 
 class AdeptArm:
     """:class:`somass.devices.Arm` on the simulated world."""
 
     MAX_SPEED = 1000.0   #: mm/s
-    MIN_Z = -5.0         #: the controller refuses to drive the tool point further into the table (mm)
+    MIN_Z = -60.0        #: the controller refuses commands further below the table (mm)
+    BLOCK_CHECK_BELOW = 400.0  #: below this height a descent is watched for contact (mm)
 
     def __init__(self, world: World, rng: np.random.Generator, home: Transform | None = None,
                  speed: float = 200.0, errors: AdeptErrors | None = None):
@@ -86,6 +91,7 @@ class AdeptArm:
         self._rep = np.zeros(3)
         self._rep_from = np.zeros(3)
         self._rep_to = np.zeros(3)
+        self._check_z = math.inf
         world.add_actor(self)
         self._apply()
 
@@ -143,6 +149,7 @@ class AdeptArm:
         lin = float(np.linalg.norm(d[:3]))
         ang_speed = max(30.0, 0.9 * self._speed)
         dur = max(lin / self._speed, abs(d[3]) / ang_speed, abs(d[4]) / ang_speed)
+        self._check_z = math.inf
         self._from, self._to = self._b.copy(), target.astype(float)
         self._dur, self._t = dur, 0.0
         self._rep_from = self._rep
@@ -158,6 +165,24 @@ class AdeptArm:
             f = self._t / self._dur
             self._b = self._from + f * (self._to - self._from)
             self._rep = self._rep_from + f * (self._rep_to - self._rep_from)
+            self._apply()
+            if self._to[2] < self._from[2] and self._b[2] < self.BLOCK_CHECK_BELOW and self._b[2] <= self._check_z:
+                self._force_limit()
+
+    def _force_limit(self) -> None:
+        """The z axis is force limited: a descending hand stops where the world stops it.
+
+        The encoders then read where it stopped, so ``here()`` tells the
+        truth about the height reached (the thesis's ``drop`` put-downs).
+        The clearance is measured again only once the hand has come down
+        most of the way to what it measured (nothing else moves up to meet it).
+        """
+        c = self.world.vertical_clearance()
+        self._check_z = self._b[2] - max(0.0, 0.7 * c - 0.2) if math.isfinite(c) else -math.inf
+        if c < 0.0:
+            self._b[2] -= c
+            self._from = self._to = self._b.copy()
+            self._dur = self._t = 0.0
             self._apply()
 
     def _apply(self) -> None:

@@ -11,9 +11,14 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Physics:
-    step: float = 0.002        #: fixed physics step (s): 0.2 mm at the 100 mm/s sweeps of §4.7
+    step: float = 0.004        #: fixed physics step (s): 0.4 mm at the 100 mm/s sweeps of §4.7
     coarse: int = 10           #: steps taken at once while nothing can touch anything
     mu_table: float = 0.4      #: wood on the black cloth
+    #: The gear joint's torque limit is μ·m·g times this lever (mm).  A pushed part
+    #: slides on its whole face, so a small torque turns it while it slides (the
+    #: limit surface of Mason's pushing mechanics): a short lever lets a sweep
+    #: square a part up against the edge, as figure 4-6 needs.
+    spin_lever: float = 3.0
     mu_part: float = 0.3       #: wood on wood (between parts, and against the edge)
     mu_finger: float = 0.1     #: the smooth white fingertips: a pushed cube slides along them (the snap)
     gravity: float = 9810.0    #: mm/s²
@@ -47,13 +52,14 @@ class EdgeGeometry:
 
     Lowered, it rides on the table (sprung: its bottom is ``clearance`` above
     the cloth whatever the hand's height, as long as the hand is lower than
-    ``stroke``), so it pushes every cube below ``height``.
+    ``stroke``), so it pushes only the bottom layer of cubes (those on the table), as
+    ``docs/module-arguments.md`` says ``zpatget``'s extents assume.
     """
 
     fitted: bool = True
     length: float = 160.0      #: along the hand's y axis
     thickness: float = 10.0    #: along the hand's x axis: the pushing direction
-    height: float = 52.0
+    height: float = 20.0
     clearance: float = 1.0
     stroke: float = 200.0      #: the hand must be below this height for the edge to reach the table
     lifted: float = 60.0       #: lifted, its bottom is this far above the tool point's lowest reach

@@ -77,6 +77,13 @@ def _box(w: float, h: float, cx: float = 0.0, cy: float = 0.0) -> list[tuple[flo
     return [(cx - w / 2, cy - h / 2), (cx + w / 2, cy - h / 2), (cx + w / 2, cy + h / 2), (cx - w / 2, cy + h / 2)]
 
 
+def _overlaps(a: np.ndarray, b: np.ndarray) -> bool:
+    import cv2
+
+    area, _ = cv2.intersectConvexConvex(a.astype(np.float32), b.astype(np.float32))
+    return area > 1e-3
+
+
 def levels_mask(lo: float, hi: float, level: float) -> int:
     """The contact levels a body spanning heights [lo, hi] touches (2 mm overlap needed)."""
     m = 0
@@ -106,7 +113,10 @@ class World:
         self._t = 0.0      # physics time reached
         self._req = 0.0    # time asked for
         self._bodies: dict[str, pymunk.Body] = {}
+        self._pcache: dict[str, tuple[float, int]] = {}   # per part in the space: reach (mm), level mask
+        self._fcache: dict = {}
         self._active = True
+        self._was_moving = False
         # The hand's true pose and jaw.
         self.hand_pose: Transform = Transform.xyz_rz(0.0, 300.0, 300.0, 0.0)
         self.jaw_width: float = self.hand_geometry.open_width
@@ -157,18 +167,36 @@ class World:
             sh.filter = pymunk.ShapeFilter(categories=1 << lvl, mask=1 << lvl)
             shapes.append(sh)
         self.space.add(body, *shapes)
+        levels = 0
+        for sh in shapes:
+            levels |= sh.filter.categories
+        reach = max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * 0.75
+        self._pcache[p.name] = (reach, levels)
         m = p.mass
-        pivot = pymunk.PivotJoint(self.space.static_body, body, (0, 0), body.center_of_gravity)
-        pivot.max_bias = 0.0
-        pivot.max_force = ph.mu_table * m * ph.gravity
+        # Friction with what it rests on: a pivot joint per bottom cube, at that cube's
+        # centre, each carrying its share of μ·m·g (max_bias = 0: it only resists
+        # sliding, never pulls back).  Spread over the footprint like this, friction
+        # turns a part pushed off its centre while it slides (Mason's limit surface),
+        # which squares a part up against the sweeping edge (figure 4-6).  The gear
+        # joint adds a small torque limit (μ·m·g times ``spin_lever``) that stops spinning.
+        kmin = min(k for _, _, k in p.cells)
+        feet = [(i, j) for i, j, k in p.cells if k == kmin]
+        joints = []
+        for (i, j) in feet:
+            pivot = pymunk.PivotJoint(self.space.static_body, body, (0, 0), (p.cube * i, p.cube * j))
+            pivot.max_bias = 0.0
+            pivot.max_force = ph.mu_table * m * ph.gravity / len(feet)
+            joints.append(pivot)
         gear = pymunk.GearJoint(self.space.static_body, body, 0.0, 1.0)
         gear.max_bias = 0.0
-        gear.max_force = ph.mu_table * m * ph.gravity * math.sqrt(body.moment / m)
-        self.space.add(pivot, gear)
+        gear.max_force = ph.mu_table * m * ph.gravity * ph.spin_lever
+        joints.append(gear)
+        self.space.add(*joints)
         self._bodies[p.name] = body
 
     def _remove_body(self, name: str) -> None:
         body = self._bodies.pop(name, None)
+        self._pcache.pop(name, None)
         if body is not None:
             self.space.remove(*body.constraints, *body.shapes, body)
 
@@ -205,8 +233,9 @@ class World:
             self._sync_parts()
             self._check_pinch()
             moving = self._parts_moving()
-            if self._active and not moving:
+            if self._was_moving and not moving:
                 self._after_motion()
+            self._was_moving = moving
             self._active = moving or touching
         self._t += dt
 
@@ -224,21 +253,47 @@ class World:
             out.append(Solid(tip, (hg.finger_width, hg.finger_thickness, hg.tip_length), "fingertip", "finger"))
         return out
 
+    def _finger_geometry(self) -> list[tuple[float, float, float, float, float, float]]:
+        """Per finger: world centre (x, y), height range (lo, hi), footprint (w across, t along the jaw).
+
+        The footprint is the finger's extent in the hand's yaw frame, so a
+        pitched wrist (side grasp) lays the finger's length on the table plane.
+        """
+        hg = self.hand_geometry
+        m = self.hand_pose.matrix
+        pitch = math.atan2(-m[2, 0], m[2, 2])
+        key = (round(pitch, 9), self.jaw_width)
+        cached = self._fcache.get(key)
+        if cached is None:
+            cp, sp = math.cos(pitch), math.sin(pitch)
+            rot = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+            cached = []
+            for side in (-1.0, 1.0):
+                y0 = side * (self.jaw_width / 2 + hg.finger_thickness / 2)
+                xs = (-hg.finger_width / 2, hg.finger_width / 2)
+                ys = (y0 - hg.finger_thickness / 2, y0 + hg.finger_thickness / 2)
+                zs = (-hg.tip_length / 2, hg.finger_length - hg.tip_length / 2)
+                local = np.array([[x, y, z] for x in xs for y in ys for z in zs])
+                pts = local @ rot.T
+                lo_, hi_ = pts.min(axis=0), pts.max(axis=0)
+                cached.append(((lo_[0] + hi_[0]) / 2, (lo_[1] + hi_[1]) / 2, lo_[2], hi_[2],
+                               hi_[0] - lo_[0], hi_[1] - lo_[1]))
+            if len(self._fcache) > 64:
+                self._fcache.clear()
+            self._fcache[key] = cached
+        cy, sy = m[0, 0] / max(1e-12, math.hypot(m[0, 0], m[1, 0])), m[1, 0] / max(1e-12, math.hypot(m[0, 0], m[1, 0]))
+        if abs(m[2, 0]) > 0.999:  # pitched to ±90: yaw from the hand's y axis
+            cy, sy = m[1, 1], -m[0, 1]
+        tx, ty, tz = m[0, 3], m[1, 3], m[2, 3]
+        return [(tx + cy * u - sy * v, ty + sy * u + cy * v, tz + lo, tz + hi, w, t) for (u, v, lo, hi, w, t) in cached]
+
     def _update_pushers(self, dt: float, teleport: bool) -> bool:
         """Move the kinematic pushers to where the hand now is; True if one may touch a part."""
-        ph, hg = self.physics, self.hand_geometry
+        ph = self.physics
         yaw = math.radians(self.hand_pose.yaw)
-        boxes = self._finger_boxes()
         touching = False
-        for k, pusher in enumerate(self._fingers):
-            corners = np.vstack([boxes[2 * k].corners(), boxes[2 * k + 1].corners()])
-            c = corners[:, :2].mean(axis=0)
-            lo, hi = float(corners[:, 2].min()), float(corners[:, 2].max())
-            # Footprint in the hand's yaw frame: the finger's extent across and along the jaw.
-            rot = np.array([[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]])
-            loc = (corners[:, :2] - c) @ rot.T
-            w = float(loc[:, 0].max() - loc[:, 0].min())
-            t = float(loc[:, 1].max() - loc[:, 1].min())
+        margin = 10.0 + 1000.0 * max(dt, ph.step * ph.coarse)
+        for pusher, (x, y, lo, hi, w, t) in zip(self._fingers, self._finger_geometry()):
             if abs(w - pusher.dims[0]) > 1e-6 or abs(t - pusher.dims[1]) > 1e-6:
                 old = pusher.shape.filter
                 self.space.remove(pusher.shape)
@@ -247,42 +302,44 @@ class World:
                 pusher.shape.filter = old
                 pusher.dims = (w, t)
                 self.space.add(pusher.shape)
-            self._drive(pusher, c, yaw, lo, hi, True, dt, teleport)
+            self._drive(pusher, x, y, yaw, lo, hi, True, dt, teleport, margin + max(w, t))
             touching |= pusher.active
         if self._edge is not None:
             eg = self.edge_geometry
             x, y, z = self.hand_pose.position
             lo = max(eg.clearance, z - eg.stroke + eg.clearance) if self.edge_down else z + eg.lifted
-            self._drive(self._edge, np.array([x, y]), yaw, lo, lo + eg.height, self.edge_down, dt, teleport)
+            self._drive(self._edge, x, y, yaw, lo, lo + eg.height, self.edge_down, dt, teleport,
+                        margin + eg.length / 2)
             touching |= self._edge.active
         return touching
 
-    def _drive(self, p: _Pusher, c: np.ndarray, ang: float, lo: float, hi: float, on: bool,
-               dt: float, teleport: bool) -> None:
+    def _drive(self, p: _Pusher, x: float, y: float, ang: float, lo: float, hi: float, on: bool,
+               dt: float, teleport: bool, margin: float) -> None:
         mask = levels_mask(lo, hi, self.physics.level) if on else 0
         p.lo, p.hi = lo, hi
         if p.shape.filter.mask != mask:
             p.shape.filter = pymunk.ShapeFilter(categories=mask, mask=mask)
-        p.active = bool(mask) and self._near_parts(c, mask, 60.0)
+        p.active = bool(mask) and self._near_parts(x, y, mask, margin)
         b = p.body
         if teleport or dt <= 0 or not p.active:
-            b.position = (float(c[0]), float(c[1]))
+            b.position = (x, y)
             b.angle = ang
             b.velocity = (0.0, 0.0)
             b.angular_velocity = 0.0
         else:
-            b.velocity = ((c[0] - b.position.x) / dt, (c[1] - b.position.y) / dt)
+            pos = b.position
+            b.velocity = ((x - pos.x) / dt, (y - pos.y) / dt)
             da = (ang - b.angle + math.pi) % (2 * math.pi) - math.pi
             b.angular_velocity = da / dt
 
-    def _near_parts(self, c: np.ndarray, mask: int, margin: float) -> bool:
-        for name, body in self._bodies.items():
-            p = self.parts[name]
-            reach = p.cube * (max(max(abs(i), abs(j)) for i, j, _ in p.cells) + 1.0) * 1.5 + margin + 100.0
-            if abs(body.position.x - c[0]) < reach and abs(body.position.y - c[1]) < reach:
-                for sh in body.shapes:
-                    if sh.filter.categories & mask:
-                        return True
+    def _near_parts(self, x: float, y: float, mask: int, margin: float) -> bool:
+        for name, (radius, levels) in self._pcache.items():
+            if not levels & mask:
+                continue
+            pos = self._bodies[name].position
+            r = radius + margin
+            if abs(pos.x - x) < r and abs(pos.y - y) < r:
+                return True
         return False
 
     def _contact_possible(self) -> bool:
@@ -435,6 +492,43 @@ class World:
     def _after_motion(self) -> None:
         """Parts have just come to rest: anything pushed off its support falls now."""
         self._resettle_all(cause="pushed")
+
+    # --- vertical contact: what stops a descending hand -------------------------
+    def vertical_clearance(self) -> float:
+        """How far the hand can still go straight down (mm) before something stops it.
+
+        What stops it is the held part meeting its support, or a fingertip
+        landing on the table or on the top of a cube.  Negative means it is
+        already pressing in that far.  (Side contacts are pymunk's.)
+        """
+        best = math.inf
+        others = [o for n, o in self.parts.items() if n != self.held]
+        held = self.held_pose()
+        if held is not None:
+            p = self.parts[self.held]  # type: ignore[index]
+            q, yaw, _ = split_rotation(held.matrix)
+            ghost = Part(p.name, p.piece, p.cube, p.cells, *held.position, yaw=yaw)
+            ghost.reorient(q)
+            best = min(best, ghost.z - settle(ghost, others, self.surfaces).z)
+        tips = [b for b in self._finger_boxes() if b.material == "fingertip"]
+        for tip in tips:
+            corners = tip.corners()
+            lo = float(corners[:, 2].min())
+            best = min(best, lo)  # the table
+            fp = corners[:, :2]
+            hull = fp[np.argsort(np.arctan2(fp[:, 1] - fp[:, 1].mean(), fp[:, 0] - fp[:, 0].mean()))]
+            for o in others:
+                cs = o.cube_centres()
+                for i in range(len(o.cells)):
+                    top = cs[i, 2] + o.cube / 2.0
+                    if top > lo + 8.0 or lo - top > best:
+                        continue
+                    if _overlaps(hull, o.footprint(i)):
+                        best = min(best, lo - top)
+            for srf in self.surfaces[1:]:
+                if srf.outline is not None and srf.top <= lo + 8.0 and _overlaps(hull, srf.outline):
+                    best = min(best, lo - srf.top)
+        return best
 
     # --- mirror physics into the parts ----------------------------------------
     def _sync_parts(self) -> None:

@@ -1,0 +1,99 @@
+"""Build a simulated cell from a cell file and a seed (DESIGN §5, §6).
+
+``build(path_or_spec, seed)`` is what ``somass run`` and the tests call: it
+draws this run's truth from the seed — each part's dimensional error, its
+displacement from the nominal get location (within ``[disturbance]``, or the
+caller's override), the Adept's errors, and (through the camera engineer's
+``sim.rig``, when present) the camera placement — and returns the world, the
+devices a plan's modules may use, and the nominal locations and constants a
+plan is written against.  Each concern draws from its own named stream
+(``sim.seeds``), so the same seed always gives the same cell.
+"""
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from sim import seeds
+from sim.adept import AdeptArm, AdeptErrors, AdeptGripper, SweepEdge
+from sim.cellfile import CellSpec, load
+from sim.clock import SimClock
+from sim.part import Part
+from sim.world import World
+from somass.devices import Cell
+from somass.lang.values import Transform
+
+
+@dataclass
+class SimCell:
+    """A built cell: the truth (``world``), what modules get (``devices``), and the nominal values."""
+
+    spec: CellSpec
+    seed: int
+    world: World
+    devices: Cell
+    locations: dict[str, Transform]
+    constants: dict[str, float]
+    rig: Any = None  #: the camera engineer's rig (head, camera, left, right, overview), or None
+
+    @property
+    def overview(self):
+        return getattr(self.rig, "overview", None) if self.rig is not None else None
+
+
+def make_parts(spec: CellSpec, seed: int, disturbance: tuple[float, float] | None = None) -> dict[str, Part]:
+    """The parts as this seed has them: sizes within ``tolerance``, poses within the disturbance."""
+    xy, yaw = disturbance if disturbance is not None else spec.disturbance
+    tol = seeds.stream(seed, "tolerance")
+    dist = seeds.stream(seed, "disturbance")
+    parts = {}
+    for name in sorted(spec.parts):
+        ps = spec.parts[name]
+        s = spec.cube + float(tol.uniform(-spec.tolerance, spec.tolerance))
+        dx, dy = (float(v) for v in dist.uniform(-xy, xy, size=2))
+        dyaw = float(dist.uniform(-yaw, yaw))
+        gx, gy, _, gyaw = ps.get
+        nominal = Transform.xyz_rz(gx, gy, 0.0, gyaw)
+        pos = nominal.apply((dx, dy, 0.0))
+        parts[name] = Part(name, ps.piece, s, ps.cubes, x=float(pos[0]), y=float(pos[1]), z=s / 2.0,
+                           yaw=gyaw + dyaw, density=spec.physics.density)
+    return parts
+
+
+def build(cell: str | Path | CellSpec | None = None, seed: int = 0,
+          disturbance: tuple[float, float] | None = None, cameras: bool = True) -> SimCell:
+    """Build the cell *cell* (a path, a parsed spec, or None for the default) for *seed*.
+
+    *disturbance* overrides the cell file's ``[disturbance]`` ranges as
+    ``(± mm, ± degrees)``.  With ``cameras=False`` no camera rig is attached
+    (faster, for runs that need no vision).
+    """
+    spec = cell if isinstance(cell, CellSpec) else load(cell)
+    world = World(make_parts(spec, seed, disturbance), physics=spec.physics, hand_geometry=spec.hand,
+                  edge_geometry=spec.edge, regrasp=spec.regrasp)
+    a = spec.adept
+    rng = seeds.stream(seed, "adept")
+    errors = AdeptErrors.draw(rng, a.repeatability, a.accuracy)
+    arm = AdeptArm(world, rng, home=Transform.xyz_rz(*a.home), speed=a.speed, errors=errors)
+    gripper = AdeptGripper(world, seeds.stream(seed, "gripper"))
+    edge = SweepEdge(world) if spec.edge.fitted else None
+    rig = None
+    if cameras:
+        try:
+            rig_mod = importlib.import_module("sim.rig")
+        except ModuleNotFoundError as exc:
+            if exc.name != "sim.rig":
+                raise
+        else:
+            rig = rig_mod.attach(world, spec, seed)
+    locations = {k: Transform.xyz_rz(*v) for k, v in spec.locations.items()}
+    constants = spec.constants
+    devices = Cell(
+        clock=SimClock(world), hand=arm, gripper=gripper, edge=edge,
+        head=getattr(rig, "head", None), camera=getattr(rig, "camera", None),
+        left=getattr(rig, "left", None), right=getattr(rig, "right", None),
+        locations=locations, constants=constants,
+    )
+    return SimCell(spec, seed, world, devices, locations, constants, rig)
