@@ -323,5 +323,80 @@ def vision_cmd(image: str, window, method: str, threshold: int | None, k: int, a
 # --- experiments (issue 7) ---------------------------------------------------
 
 
+@cli.group("experiment")
+def experiment_group() -> None:
+    """Measure behavioural modules the way the thesis did (seeded; side by side with its figures)."""
+
+
+def _reach_trials(cell: str | None, seed: int, max_rotation: float):
+    """The trial factory of the reach accuracy test: the composition root builds each trial's cell."""
+    from sim.cellfile import load
+    from sim.reach_setup import trial, truth
+    from somass.experiments.reach_accuracy import TrialSetup
+
+    spec = load(cell)
+    parts = sorted(spec.parts)
+
+    def make(i: int) -> TrialSetup:
+        part = parts[i % len(parts)]
+        sc, pl = trial(spec, seed * 100003 + i, part, max_rotation=max_rotation)
+        return TrialSetup(sc.devices, part, sc.devices.locations[f"{part}.get"], lambda: truth(sc, part),
+                          {"distance": pl.distance, "pitch": pl.pitch, "yaw": pl.yaw},
+                          frames=lambda: sc.devices.camera.grabs)
+    return make
+
+
+@experiment_group.command("reach-accuracy")
+@click.option("-n", "n", type=click.IntRange(min=1), default=14, show_default=True,
+              help="Number of trials (the thesis made 14: 7 parts on 14 places).")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the series (trial i has its own cell).")
+@click.option("--max-rotation", "max_rotation", type=click.FloatRange(min=0.0, max=45.0), default=15.0,
+              show_default=True, help="Parts are turned up to ± this many degrees (the thesis's test: 15).")
+@click.option("--cell", "cell", type=click.Path(dir_okay=False), default=None,
+              help="The cell file (default: plans/cells/default.toml).")
+@click.option("--json", "as_json", is_flag=True, help="Print the trials as JSON; the last line is the summary.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
+def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None, as_json: bool,
+                       output: str | None) -> None:
+    """The accuracy test of reach (thesis §4.7, figure 4-14): camera 540-600 mm away, pitch 25-35°, yaw -10…20°,
+    parts ±30 mm from nominal; the table and the mean and sd of the errors beside the thesis's."""
+    import json
+    import os
+    from pathlib import Path
+
+    from sim.cellfile import CellError
+    from somass.experiments import reach_accuracy as ra
+
+    if output is not None and not Path(output).resolve().parent.is_dir():
+        click.echo(f"{output}: error: no such directory", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    try:
+        make = _reach_trials(cell, seed, max_rotation)
+    except CellError as exc:
+        click.echo(f"error: {exc}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+
+    def progress(items):
+        with click.progressbar(items, label="reach trials", file=click.get_text_stream("stderr")) as bar:
+            yield from bar
+
+    report = ra.run(n, make, seed=seed, max_rotation=max_rotation, progress=progress)
+    if output is not None:
+        tmp = Path(output).with_suffix(Path(output).suffix + ".part")
+        try:
+            tmp.write_text(ra.csv_text(report), encoding="utf-8")
+            os.replace(tmp, output)
+        except OSError as exc:
+            click.echo(f"{output}: error: cannot write: {exc.strerror}", err=True)
+            raise SystemExit(EXIT_FAILED)
+    if as_json:
+        for row in ra.rows(report):
+            click.echo(json.dumps(row))
+        click.echo(json.dumps(report.summary()))
+    else:
+        click.echo(ra.table(report))
+    raise SystemExit(EXIT_OK if not report.summary()["failures"] else EXIT_FAILED)
+
+
 def main() -> None:
     cli()
