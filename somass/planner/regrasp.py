@@ -269,12 +269,11 @@ def reachable(presentation: tuple[Cell, ...], grasped: Cell, table: Table, max_r
     snap = "zget" if double_snap_ok(start) else "zpick"
     routes: dict[Cells, Route] = {}
     frontier = []
-    if valid_grasp(start):
-        for a in YAWS:
-            s = rotate(rz(-a), start)
-            if s not in routes:
-                routes[s] = Route(a, snap, ())
-                frontier.append(s)
+    for a in YAWS:
+        s = rotate(rz(-a), start)
+        if valid_grasp(s) and s not in routes:
+            routes[s] = Route(a, snap, ())
+            frontier.append(s)
     for _ in range(max_regrasps):
         nxt = []
         for s in frontier:
