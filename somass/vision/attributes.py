@@ -69,33 +69,40 @@ def attributes(boundary: np.ndarray) -> Attributes:
     b = np.asarray(boundary)
     if b.ndim != 2 or b.shape[1] != 2 or b.shape[0] == 0:
         raise ValueError(f"a boundary is an N×2 list of points, not shape {b.shape}")
-    x = b[:, 0].astype(np.float64)
-    y = b[:, 1].astype(np.float64)
     n = b.shape[0]
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    p = b.astype(np.float64)
+    q = np.empty_like(p)                    # the next point of each, closing the curve
+    q[:-1] = p[1:]
+    q[-1] = p[0]
+    x, y, xn, yn = p[:, 0], p[:, 1], q[:, 0], q[:, 1]
     cross = x * yn - xn * y
-    a2 = float(cross.sum())                 # twice the signed area
+    a2 = float(cross.sum())                 # twice the signed area (8.13)
     area = 0.5 * abs(a2)
-    xm, ym = float(x.mean()), float(y.mean())
-    if abs(a2) > 1e-9:
-        cx = float(((x + xn) * cross).sum() / (3.0 * a2))
-        cy = float(((y + yn) * cross).sum() / (3.0 * a2))
+    mean = p.mean(axis=0)
+    xm, ym = float(mean[0]), float(mean[1])
+    if abs(a2) > 1e-9:                      # region centroid by Green's theorem
+        c = cross @ (p + q) / (3.0 * a2)
+        cx, cy = float(c[0]), float(c[1])
     else:
         cx, cy = xm, ym
-    steps = np.hypot(xn - x, yn - y)
-    dx, dy = xm - x, ym - y                 # (8.16): (x0 − x)^i (y0 − y)^j
-    m20, m02, m11 = float(dx @ dx), float(dy @ dy), float(dx @ dy)
+    d = q - p
+    length = float(np.sqrt(np.einsum("ij,ij->i", d, d)).sum())
+    dp = mean - p                           # (8.16): (x0 − x)^i (y0 − y)^j
+    M = dp.T @ dp
+    m20, m02, m11 = float(M[0, 0]), float(M[1, 1]), float(M[0, 1])
     theta = 0.5 * math.degrees(math.atan2(2.0 * m11, m20 - m02))
     if theta <= -90.0:
         theta += 180.0
-    d = math.hypot(m20 - m02, 2.0 * m11)
-    l1, l2 = 0.5 * (m20 + m02 + d), 0.5 * (m20 + m02 - d)
+    disc = math.hypot(m20 - m02, 2.0 * m11)
+    l1, l2 = 0.5 * (m20 + m02 + disc), 0.5 * (m20 + m02 - disc)
     ecc = math.sqrt(max(0.0, 1.0 - l2 / l1)) if l1 > 0 else 0.0
     ecc_t = ((m20 - m02) ** 2 + 4.0 * m11 * m11) / area if area > 0 else math.inf
-    x0, y0 = int(b[:, 0].min()), int(b[:, 1].min())
+    lo = b.min(axis=0)
+    hi = b.max(axis=0)
+    x0, y0 = int(lo[0]), int(lo[1])
     return Attributes(
         centroid=(cx, cy), boundary_centroid=(xm, ym), area=area, perimeter=n,
-        length=float(steps.sum()), compactness=(n * n / area) if area > 0 else math.inf,
+        length=float(length), compactness=(n * n / area) if area > 0 else math.inf,
         orientation_deg=theta, eccentricity=ecc, eccentricity_thesis=ecc_t,
-        bbox=(x0, y0, int(b[:, 0].max()) - x0 + 1, int(b[:, 1].max()) - y0 + 1),
+        bbox=(x0, y0, int(hi[0]) - x0 + 1, int(hi[1]) - y0 + 1),
     )

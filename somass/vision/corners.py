@@ -29,15 +29,14 @@ Boundaries are closed, so the worm wraps round the list.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 W_DEFAULT, A_DEFAULT = 10, 7.0
 
 
-@dataclass(frozen=True)
-class Edge:
+class Edge(NamedTuple):
     """A straight edge between two consecutive corners of an outline (§8.5, "corners linked by straight lines")."""
 
     start: tuple[int, int]   #: (x, y) of the corner it leaves
@@ -66,8 +65,12 @@ class Edge:
 def curvature(boundary: np.ndarray, w: int = W_DEFAULT) -> np.ndarray:
     """D at every boundary point taken as the worm's middle: |P_{m+w} − 2P_m + P_{m−w}| (8.21), cyclic."""
     p = np.asarray(boundary, dtype=np.float64)
-    d = np.roll(p, -w, axis=0) - 2.0 * p + np.roll(p, w, axis=0)
-    return np.hypot(d[:, 0], d[:, 1])
+    n = p.shape[0]
+    if n == 0:
+        return np.zeros(0)
+    ext = p.take(np.arange(-w, n + w) % n, axis=0)       # the list wrapped by w at each end
+    d = ext[2 * w:] + ext[:n] - 2.0 * p
+    return np.sqrt(np.einsum("ij,ij->i", d, d))
 
 
 def corner(boundary: np.ndarray, w: int = W_DEFAULT, a: float = A_DEFAULT,
@@ -106,17 +109,20 @@ def _sharp(D: np.ndarray, a: float, w: int) -> np.ndarray:
     n = D.size
     if above.all():
         return np.array([int(np.argmax(D))])
-    # rotate so the list starts below the threshold: no run wraps round the end
-    s = int(np.argmin(above))
-    Dr = np.roll(D, -s)
-    ar = np.roll(above, -s).astype(np.int8)
-    edges = np.diff(np.concatenate(([0], ar, [0])))
-    starts = np.flatnonzero(edges == 1)
-    ends = np.flatnonzero(edges == -1)
-    peaks = np.array([st + int(np.argmax(Dr[st:en])) for st, en in zip(starts.tolist(), ends.tolist())])
-    peaks = (peaks + s) % n
+    prev = np.concatenate((above[-1:], above[:-1]))
+    starts = np.flatnonzero(above > prev).tolist()      # D rises above a here
+    ends = np.flatnonzero(above < prev).tolist()        # … and is back at or below a here
+    if ends[0] < starts[0]:                             # the first run wraps round the end
+        ends = ends[1:] + [ends[0] + n]
+    peaks = []
+    for st, en in zip(starts, ends):
+        if en <= n:
+            peaks.append(st + int(D[st:en].argmax()))
+        else:
+            seg = np.concatenate((D[st:], D[:en - n]))
+            peaks.append((st + int(seg.argmax())) % n)
     peaks.sort()
-    return _merge(peaks, D, max(1, w // 2))
+    return _merge(np.asarray(peaks, dtype=np.int64), D, max(1, w // 2))
 
 
 def _merge(idx: np.ndarray, D: np.ndarray, gap: int) -> np.ndarray:
@@ -124,6 +130,9 @@ def _merge(idx: np.ndarray, D: np.ndarray, gap: int) -> np.ndarray:
     if idx.size < 2:
         return idx
     n = D.size
+    gaps = np.diff(np.append(idx, idx[0] + n))
+    if gaps.min() > gap:
+        return idx
     keep = list(idx.tolist())
     changed = True
     while changed and len(keep) > 1:
@@ -183,11 +192,9 @@ def _sequential(b: np.ndarray, D: np.ndarray, w: int, a: float, t: float, e: flo
 
 def edges(boundary: np.ndarray, corner_idx: np.ndarray) -> list[Edge]:
     """The edge list: consecutive corners joined by straight lines, closing the outline (§8.5)."""
-    b = np.asarray(boundary)
     idx = [int(i) for i in corner_idx]
     if len(idx) < 2:
         return []
-    out = []
-    for i, j in zip(idx, idx[1:] + idx[:1]):
-        out.append(Edge(start=(int(b[i, 0]), int(b[i, 1])), end=(int(b[j, 0]), int(b[j, 1])), i0=i, i1=j))
-    return out
+    pts = [(int(x), int(y)) for x, y in np.asarray(boundary)[idx].tolist()]
+    nxt = list(range(1, len(idx))) + [0]
+    return [Edge(pts[k], pts[m], idx[k], idx[m]) for k, m in enumerate(nxt)]

@@ -68,7 +68,8 @@ def smooth(hist: np.ndarray, passes: int = 8) -> np.ndarray:
     h = np.asarray(hist, dtype=np.float64)
     if passes <= 0:
         return h.copy()
-    return np.convolve(np.pad(h, passes, mode="edge"), _binomial(passes), mode="valid")
+    ext = np.concatenate((np.full(passes, h[0]), h, np.full(passes, h[-1])))
+    return np.convolve(ext, _binomial(passes), mode="valid")
 
 
 def smooth_passes(hist: np.ndarray, passes: int = 8) -> np.ndarray:

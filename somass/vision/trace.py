@@ -34,6 +34,7 @@ mask so their other rows (and their holes) do not start a second trace.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import repeat
 
 import cv2
 import numpy as np
@@ -124,24 +125,30 @@ def _trace_turns(img: bytes, Wp: int, c0: int, max_steps: int) -> tuple[list[int
     c, h = c0, 0            # the scan enters from the left: background is west, so heading north
     out = [c0]
     append = out.append
-    steps = rights = lefts = 0
-    while True:
-        if img[c + diag[h]]:            # L is object (OO or OX): report L, turn left
-            c += diag[h]
+    rights = lefts = 0
+    for _ in repeat(None, max_steps):
+        d = c + diag[h]
+        if img[d]:                      # L is object (OO or OX): report L, turn left
+            c = d
             h = (h + 3) & 3
             lefts += 1
             append(c)
-        elif img[c + ahead[h]]:         # XO: report R and go ahead
-            c += ahead[h]
-            append(c)
-        else:                           # XX: turn right
-            h = (h + 1) & 3
-            rights += 1
-        if c == c0 and h == 0:
-            break
-        steps += 1
-        if steps > max_steps:
-            raise RuntimeError("boundary tracer did not return to its start (corrupt image?)")
+            if c == c0 and h == 0:
+                break
+        else:
+            d = c + ahead[h]
+            if img[d]:                  # XO: report R and go ahead
+                c = d
+                append(c)
+                if c == c0 and h == 0:
+                    break
+            else:                       # XX: turn right
+                h = (h + 1) & 3
+                rights += 1
+                if h == 0 and c == c0:
+                    break
+    else:
+        raise RuntimeError("boundary tracer did not return to its start (corrupt image?)")
     if len(out) > 1 and out[-1] == c0:
         out.pop()
     return out, rights - lefts
@@ -172,13 +179,14 @@ def start_candidates(binary: Binary, k: int) -> np.ndarray:
 def find_boundaries(binary: Binary, k: int = 3, max_objects: int | None = None) -> list[np.ndarray]:
     """Scan for objects more than *k* pixels wide and trace each one's outer boundary (§8.3).
 
-    Every run start has background on its left, so it lies on a boundary the
-    tracer reports: an outer one already traced (skipped), a new object's
-    outer boundary (traced and kept), or the edge of a hole in an object
-    (traced, found anticlockwise — the hole is on the observer's left — and
-    dropped).  Objects come out in scan order, top to bottom by their first
-    row; an object inside another's hole is found too.  Outlines of fewer than three
-    points are dropped as noise.
+    Objects come out in scan order, top to bottom by their first row.  Each
+    outline traced is filled into a mask, so a later run start inside it —
+    another row of the same object, the edge of a hole in it (wood grain
+    below the threshold makes many), or anything inside such a hole — is
+    skipped without tracing.  Should a hole's edge be met before its object's
+    outline (an object whose top rows are all too thin), it is traced, found
+    to wind the wrong way (the hole is on the observer's left), and dropped.
+    Outlines of fewer than three points are dropped as noise.
     """
     cands = start_candidates(binary, k)
     if cands.size == 0:
@@ -186,15 +194,26 @@ def find_boundaries(binary: Binary, k: int = 3, max_objects: int | None = None) 
     img = binary.mask.tobytes()
     Wp = binary.width
     limit = 4 * len(img)
-    seen: set[int] = set()
+    done = np.zeros_like(binary.mask)
+    dflat = done.reshape(-1)
     out: list[np.ndarray] = []
-    for c in cands.tolist():
-        if c in seen:
-            continue
+    shift = np.array([1 - binary.origin[0], 1 - binary.origin[1]], np.int32)
+    pending = cands
+    while pending.size:
+        c = int(pending[0])
         b, turns = _trace_turns(img, Wp, c, limit)
-        seen.update(b)
+        idx = np.asarray(b, dtype=np.int32)
+        rest = pending[1:]
         if turns > 0 and len(b) > 2:
-            out.append(_xy(binary, b))
+            pts = np.empty((idx.size, 2), np.int32)
+            np.divmod(idx, Wp, out=(pts[:, 1], pts[:, 0]))
+            if rest.size:
+                cv2.fillPoly(done, [pts], 1)
+            pts -= shift
+            out.append(pts)
             if max_objects is not None and len(out) >= max_objects:
                 break
+        else:
+            dflat[idx] = 1
+        pending = rest[dflat[rest] == 0] if rest.size else rest   # drop every start inside what is traced now
     return out

@@ -124,13 +124,28 @@ def test_start_candidates_are_run_starts_longer_than_k():
     assert list(zip((xs - 1).tolist(), (ys - 1).tolist())) == [(5, 1)]
 
 
-def test_holes_are_not_objects_but_objects_in_holes_are():
+def test_holes_are_not_objects_nor_what_lies_in_them():
     img = np.zeros((60, 60), np.uint8)
     cv2.rectangle(img, (5, 5), (50, 50), 255, -1)
     cv2.rectangle(img, (15, 15), (40, 40), 0, -1)      # a hole
     cv2.rectangle(img, (22, 22), (30, 30), 255, -1)    # an object inside it
     found = find_boundaries(binarise(img, 100), k=2)
-    assert [len(f) for f in found] == [180, 32]
+    assert [len(f) for f in found] == [180]
+
+
+def test_a_hole_met_before_its_object_is_not_an_object():
+    """A thin diamond ring (every row run 1 px) with a thick block inside its right corner: the first
+    run wider than k starts right of the hole, so the scan meets the hole's edge first.  It winds the
+    wrong way and is dropped; nothing is reported (the thin ring itself is below the width check)."""
+    img = np.zeros((60, 60), np.uint8)
+    pts = np.array([(30, 5), (55, 30), (30, 55), (5, 30)], np.int32)
+    cv2.polylines(img, [pts], True, 255, 1, lineType=cv2.LINE_8)
+    block = np.zeros_like(img)
+    cv2.fillPoly(block, [np.array([(38, 14), (55, 30), (38, 46)], np.int32)], 255)
+    img |= block
+    found = find_boundaries(binarise(img, 100), k=3)
+    assert found == []
+    assert len(find_boundaries(binarise(img, 100), k=0)) == 1      # with k = 0 the ring's top starts a trace
 
 
 def test_several_objects_in_scan_order():
