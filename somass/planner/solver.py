@@ -169,14 +169,11 @@ class Cover:
         for g in self.symmetries:
             per = []
             for c in range(chunks):
-                row = []
-                for byte in range(256):
-                    out = 0
-                    for b in range(8):
-                        i = c * 8 + b
-                        if byte >> b & 1 and i < n:
-                            out |= 1 << g.perm[i]
-                    row.append(out)
+                row = [0] * 256
+                for byte in range(1, 256):
+                    low = byte & -byte              # table[byte] = table[byte without its lowest bit] | that bit's image
+                    i = c * 8 + low.bit_length() - 1
+                    row[byte] = row[byte ^ low] | ((1 << g.perm[i]) if i < n else 0)
                 per.append(tuple(row))
             tables.append(tuple(per))
         return tuple(tables)
