@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from somass.vision import synth
+from somass.vision.attributes import signed_area
 from somass.vision.trace import binarise, find_boundaries, start_candidates, trace
 
 
@@ -171,3 +172,27 @@ def test_window_reports_full_frame_coordinates(window):
         assert len(part) == 1
         assert part[0][:, 0].min() >= x and part[0][:, 0].max() < x + w
         assert part[0][:, 1].min() >= y and part[0][:, 1].max() < y + h
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(0.2, 0.8), st.integers(8, 40), st.integers(8, 40))
+def test_property_every_outline_is_a_closed_8_connected_findcontours_boundary(seed, density, w, h):
+    """Random masks: each outline found is closed and 8-connected, winds clockwise, and its pixels
+    are exactly the outer-boundary pixels findContours reports for that component."""
+    rng = np.random.default_rng(seed)
+    mask = (rng.random((h, w)) < density).astype(np.uint8)
+    found = find_boundaries(binarise(mask * 255, 127), k=0)
+    cs = [set(map(tuple, c)) for c in cv_outer(mask)]
+    n, lab = cv2.connectedComponents(mask, connectivity=8)
+    for b in found:
+        if len(b) > 1:
+            assert is_closed_8_connected(b)
+        pixels = set(map(tuple, b))
+        assert pixels in cs
+        assert signed_area(b) >= 0
+        comp = lab[b[0][1], b[0][0]]
+        assert all(lab[y, x] == comp for x, y in b)
