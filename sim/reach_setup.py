@@ -58,13 +58,17 @@ def with_camera(spec: CellSpec, camera: dict[str, Any]) -> CellSpec:
 
 
 def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation: float = 15.0,
-          max_xy: float = XY) -> tuple[SimCell, Placement]:
+          max_xy: float = XY, alone: bool = True) -> tuple[SimCell, Placement]:
     """Build the cell for one accuracy trial on *part*, with the camera drawn from §4.7's ranges.
 
     The camera's eye is placed *distance* mm from the part's nominal grasp
     point along a line of sight of the drawn pitch and yaw; the RTX starts
     aimed at the meeting place (``locations["meeting"]``, added to the
-    devices), where the hand will be when ``reach`` begins.
+    devices), where the hand will be when ``reach`` begins.  With *alone*
+    (the default) the part under test is the only one on the table, as in a
+    test of one acquisition: the view is not cluttered by the parts lined up
+    behind it (§4.8: "the part should be near the hand and not overlap with
+    other parts").
     """
     spec = cell if isinstance(cell, CellSpec) else load(cell)
     if part not in spec.parts:
@@ -83,6 +87,8 @@ def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation
     dist = float(np.linalg.norm(v))
     head = math.degrees(math.atan2(v[1], v[0]))
     pit = math.degrees(math.atan2(-v[2], math.hypot(v[0], v[1])))
+    if alone:
+        spec = replace(spec, parts={part: spec.parts[part]})
     spec2 = with_camera(spec, {"distance": [dist, dist], "pitch": [pit, pit], "yaw": [0.0, 0.0],
                                "heading": head, "target": [float(x) for x in aim_at]})
     sc = build(spec2, seed, disturbance=(max_xy, max_rotation))

@@ -50,10 +50,14 @@ FOLLOW_DT = 0.4         #: s between the two pictures head-follow differences (t
 TRACK_DT = 0.08         #: s per fingertip-tracking cycle (12.5 Hz for small windows, §6.9)
 PX_PER_DEG = 16.0       #: the head's empirical gain: image pixels per degree of pan or tilt (§7.3)
 MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remaining move is smaller
+PX_TOL = 0.5            #: pixels: ... or when the image error is below the centroids' noise
+MIN_UPDATE = 2.0        #: mm: shorter moves do not update T (their image is mostly centroid noise)
 MAX_MOVES = 10          #: hand-move-above gives up after this many moves
+MAX_TRAVEL = 75.0       #: mm: hand-move-above never goes further than this (the part is within ±30 mm, §4.8)
 MIN_TIP_AREA = 6        #: pixels: a smaller white blob is not a fingertip one can track (§4.7)
 MIN_TIP_SPAN = 24.0     #: pixels between the fingertips below which they are "too small in the image" (§4.7)
 MIN_ELEVATION = 12.0    #: degrees: a camera lower than this sees the approach plane nearly edge-on (§4.7)
+WHITE_CHROMA = 28       #: a colourless pixel's channels differ by less than this (grey levels)
 MIN_CONTRAST = 25       #: grey levels between the cloth and the part below which thresholding fails (§4.7)
 #: The meeting place in the hand's coordinates when the cell names none (the default cell's hand home,
 #: where the RTX's "home" aims; §4.8: "a predetermined position ... represented in the two robots").
@@ -161,6 +165,21 @@ def _grey_frame(camera, window=None) -> np.ndarray:
     return grey(camera.grab(window))
 
 
+def white(bgr: np.ndarray) -> np.ndarray:
+    """The grey level where a pixel is colourless, 0 elsewhere: white paint, not wood (§4.3, §4.6).
+
+    "The fingertips are painted white" while the wood is reddish; a bright
+    wooden face near a fingertip would otherwise capture its tracking window.
+    """
+    b, g, r = (bgr[..., i].astype(np.int16) for i in range(3))
+    chroma = np.maximum(np.maximum(b, g), r) - np.minimum(np.minimum(b, g), r)
+    return np.where(chroma < WHITE_CHROMA, grey(bgr), 0).astype(np.uint8)
+
+
+def _white_frame(camera, window=None) -> np.ndarray:
+    return white(camera.grab(window, colour=True))
+
+
 def _size(camera) -> tuple[int, int]:
     w, h = camera.size
     return int(w), int(h)
@@ -236,10 +255,10 @@ def find_hand(ctx) -> Tips:
     hand.wait()
     gripper.close()
     gripper.wait()
-    closed = _grey_frame(cam)
+    closed = _white_frame(cam)
     gripper.open()
     gripper.wait()
-    opened = _grey_frame(cam)
+    opened = _white_frame(cam)
     return find_fingertips(ctx, subtract_pictures(closed, opened), opened)
 
 
@@ -255,7 +274,7 @@ def _track_window(tips: Tips, frame: tuple[int, int]) -> tuple[int, int, int, in
 def _track_once(cam, tips: Tips, threshold: int) -> Tips | None:
     size = _size(cam)
     win = _track_window(tips, size)
-    full = _embed(cam, win, grey(cam.grab(win)))
+    full = _embed(cam, win, _white_frame(cam, win))
     box = tuple(int(max(24, 2.5 * max(b.bbox[2], b.bbox[3]))) for b in (tips.left,))
     found = track_fingertips(full, (tips.left, tips.right), threshold, size=(box[0], box[0]), min_similarity=0.2)
     if found is None:
@@ -369,7 +388,7 @@ def _settle_tips(ctx, servo: Servo) -> None:
     _, _, _, cam = _devices(ctx, "camera-track-tips")
     tips = servo.tips
     win = _track_window(tips, _size(cam))
-    full = _embed(cam, win, grey(cam.grab(win)))
+    full = _embed(cam, win, _white_frame(cam, win))
     lo = float(np.median(full[win[1]:win[1] + win[3], win[0]:win[0] + win[2]]))
     tip = min(tips.left.mean, tips.right.mean)
     thr = int(round(lo + 0.45 * max(tip - lo, 1.0)))
@@ -446,14 +465,14 @@ def hand_move_track_improve(ctx, m, servo: Servo) -> Tips:
 )
 def hand_move_above(ctx, dest, servo: Servo) -> int:
     dest = np.asarray(dest, dtype=float)
-    moves, within2 = 0, None
+    moves, within2, start_xy = 0, None, None
     for _ in range(MAX_MOVES + 1):
         v = dest - servo.tips.mid
         m = np.linalg.solve(servo.T, v)
         err = float(np.linalg.norm(m))
         if within2 is None and err < 2.0:
             within2 = moves
-        if err < MOVE_TOL:
+        if err < MOVE_TOL or float(np.linalg.norm(v)) < PX_TOL:
             break
         if moves == MAX_MOVES:
             raise ModuleFailure("hand-move-above", f"did not converge in {MAX_MOVES} moves "
@@ -461,6 +480,12 @@ def hand_move_above(ctx, dest, servo: Servo) -> int:
         n = float(np.linalg.norm(m))
         if n > 60.0:
             m = m * (60.0 / n)
+        here = np.asarray(ctx.cell.hand.here().position[:2])
+        if start_xy is None:
+            start_xy = here
+        if float(np.linalg.norm(here + m - start_xy)) > MAX_TRAVEL:
+            raise ModuleFailure("hand-move-above", f"the goal is more than {MAX_TRAVEL:.0f} mm away: "
+                                                   "the fingertips or the edge were mistaken")
         before = servo.tips.mid
         hand_move_track(ctx, (float(m[0]), float(m[1]), 0.0), servo)
         seen = servo.tips.mid - before
@@ -468,7 +493,8 @@ def hand_move_above(ctx, dest, servo: Servo) -> int:
         predicted = servo.T @ m
         if moves == 1 and float(seen @ predicted) < 0:
             servo.T = -servo.T          # the camera looks from the other side: the first estimate's sign was wrong
-        servo.T = sv.update(servo.T, m, seen)
+        if float(np.linalg.norm(m)) >= MIN_UPDATE:
+            servo.T = sv.update(servo.T, m, seen)   # a shorter move is mostly centroid noise
     servo.moves += moves
     servo.moves_to_2mm = servo.moves_to_2mm or (within2 if within2 is not None else moves)
     return moves
@@ -494,7 +520,10 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
         dr = sv.line_angle(t, e)
         if abs(dr) < 0.4:
             return total
-        dr = max(-25.0, min(25.0, dr))
+        if abs(total + dr) > 50.0:
+            raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
+                                                           "the part is turned further than ±45° or the edge is wrong")
+        dr = max(-15.0, min(15.0, dr))
         hand.rotate(dr)
         tips = camera_track_tips(ctx, servo.tips, servo.threshold)
         if tips is None:
@@ -651,12 +680,11 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     hand_move_track(ctx, (0.0, 0.0, -H), servo)
     down = servo.tips.mid - m0
     span = gripper.width + FINGER_THICKNESS
+    # T₁: the descent's image gives the elevation only roughly (cos is flat near 0°); the servo refines it
     view_el = sv.elevation(servo.tips.vector, span, down, H)
-    if view_el.degrees < MIN_ELEVATION:
-        raise ModuleFailure("hand-approach", f"the camera is near the horizontal (about {view_el.degrees:.0f}° "
-                                             "down): the approach plane is seen edge-on (§4.7)")
+    rough = sv.Elevation(view_el.scale, max(view_el.sin, 0.25), view_el.cos)
     yaw = hand.here().yaw
-    servo.T = sv.first_estimate(servo.tips.vector, span, view_el, yaw)
+    servo.T = sv.first_estimate(servo.tips.vector, span, rough, yaw)
     # choose the edge again through T: the ±40° extension (figure 4-15)
     edge, chose = view.edge, "fingertips"
     if view.other is not None:
@@ -667,6 +695,13 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
             edge, chose = view.other, "map"
     a = edge.midpoint - down                       # the approach point: h above the edge's midpoint
     servo.first_moves = hand_move_above(ctx, a, servo)
+    # the refined T tells the elevation well: the foreshortening of the hand's x against its y (§4.4.3, §4.7)
+    ax0, ay0 = sv.hand_axes(yaw)
+    sin_el = min(1.0, float(np.linalg.norm(servo.T @ ax0)) / max(float(np.linalg.norm(servo.T @ ay0)), 1e-9))
+    elevation = math.degrees(math.asin(sin_el))
+    if elevation < MIN_ELEVATION:
+        raise ModuleFailure("hand-approach", f"the camera is near the horizontal (about {elevation:.0f}° down): "
+                                             "the approach plane is seen edge-on (§4.7)")
     hand_rotate_to_parallel(ctx, edge, servo)
     # down close to the near point, then servo to it
     m1 = servo.tips.mid
@@ -684,7 +719,7 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     inward = ax if float((servo.T @ ax)[1]) > 0 else -ax
     cx, cy = edge_mid + 0.5 * ctx.cube * inward
     return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
-                       servo.rotations, servo.recoveries, view_el.degrees, chose)
+                       servo.rotations, servo.recoveries, elevation, chose)
 
 
 def reach_run(ctx, p: Transform) -> ReachResult:
