@@ -42,7 +42,7 @@ from sim.camera import NEAR, PinholeCamera
 #: saturated green, which the spectrum classification of §4.5 separates from
 #: wood (reddish) and cloth (dark) alike.
 ALBEDO: dict[str, tuple[int, int, int]] = {
-    "wood": (125, 170, 210),
+    "wood": (110, 150, 185),
     "hand": (30, 30, 32),
     "finger": (38, 38, 40),
     "fingertip": (245, 245, 245),
@@ -89,7 +89,7 @@ class Lamp:
     share only, so it is darker than the lit cloth (§4.6).
     """
 
-    position: tuple[float, float, float] = (300.0, 0.0, 1300.0)
+    position: tuple[float, float, float] = (-800.0, -600.0, 1800.0)
     ambient: float = 0.35
     diffuse: float = 0.65
 
@@ -143,6 +143,7 @@ class Renderer:
     """
 
     PAD = 64  # the noise bank is this much larger than the frame; offsets are drawn in [0, PAD)
+    GAIN_STEP = 1.0 / 64.0  # the gain is applied in steps (≈ 0.13 dB), as a camera's AGC is
 
     def __init__(self, size: tuple[int, int], lamp: Lamp, sensor: Sensor, rng: np.random.Generator, seed: int = 0):
         self.size = (int(size[0]), int(size[1]))
@@ -153,8 +154,8 @@ class Renderer:
         w, h = self.size
         p = self.PAD
         noise = np.rint(rng.normal(0.0, sensor.noise, (h + p, w + p, 3))).astype(np.int16)
-        self._noise_pos = {3: np.clip(noise, 0, 255).astype(np.uint8), 1: None}
-        self._noise_neg = {3: np.clip(-noise, 0, 255).astype(np.uint8), 1: None}
+        self._noise_pos = {3: np.clip(noise, 0, 255).astype(np.uint8)}
+        self._noise_neg = {3: np.clip(-noise, 0, 255).astype(np.uint8)}
         self._noise_pos[1] = np.ascontiguousarray(self._noise_pos[3][:, :, 0])
         self._noise_neg[1] = np.ascontiguousarray(self._noise_neg[3][:, :, 0])
         # streaky wood grain: noise smeared along rows, plus a little fine texture
@@ -168,14 +169,16 @@ class Renderer:
         self._weave = rng.normal(0.0, sensor.weave, (h, w)).astype(np.float32)
         yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
         r2 = ((xx - (w - 1) / 2) ** 2 + (yy - (h - 1) / 2) ** 2) / (((w - 1) / 2) ** 2 + ((h - 1) / 2) ** 2)
-        vig = np.clip(255.0 * (1.0 - sensor.vignetting * r2), 0, 255).astype(np.uint8)
-        self._vig = {1: vig, 3: cv2.merge([vig] * 3)}
+        #: vignetting: the share of light reaching each pixel (smooth, so a face takes its centroid's value)
+        self._vig = np.clip(1.0 - sensor.vignetting * r2, 0.0, 1.0).astype(np.float32)
         self._mask = np.zeros((h, w), np.uint8)
         self._bg_key: tuple | None = None
-        self._bg: dict[int, np.ndarray] = {}
+        self._radiance: dict[int, np.ndarray] = {}
+        self._bg: dict[tuple[int, int], np.ndarray] = {}
         self._tones: dict[str, float] = {}
-        self._shadow_colour = {1: (grey(CLOTH) * lamp.ambient,), 3: tuple(c * lamp.ambient for c in CLOTH)}
-        self._vig_level = float(vig[::8, ::8].mean()) / 255.0
+        cloth_shadow = np.array(CLOTH, dtype=float) * lamp.ambient
+        self._shadow_albedo = {1: np.array([grey(cloth_shadow)]), 3: cloth_shadow}
+        #: the automatic gain's state (None until the first frame)
         self.gain: float | None = None
         self.frames = 0
 
@@ -189,15 +192,23 @@ class Renderer:
             self._tones[owner] = t
         return t
 
-    def _background(self, camera: PinholeCamera, channels: int) -> np.ndarray:
-        """The lit cloth as this camera sees it (full frame), cached per pose."""
+    def _background(self, camera: PinholeCamera, channels: int, step: int) -> np.ndarray:
+        """The lit, vignetted cloth as this camera sees it (full frame) at gain ``step·GAIN_STEP``.
+
+        The radiance is cached per camera pose, the 8-bit picture per gain step
+        (the automatic gain settles, so the step rarely changes).
+        """
         key = (camera.pose.matrix.tobytes(), camera.focal, camera.centre)
         if key != self._bg_key:
-            self._bg_key, self._bg = key, {}
-        bg = self._bg.get(channels)
+            self._bg_key, self._radiance, self._bg = key, {}, {}
+        bg = self._bg.get((channels, step))
         if bg is None:
-            bg = self._cloth(camera, channels)
-            self._bg[channels] = bg
+            rad = self._radiance.get(channels)
+            if rad is None:
+                rad = self._radiance[channels] = self._cloth(camera, channels)
+            if len(self._bg) > 8:
+                self._bg.clear()
+            bg = self._bg[(channels, step)] = cv2.convertScaleAbs(rad, alpha=step * self.GAIN_STEP)
         return bg
 
     def _cloth(self, camera: PinholeCamera, channels: int) -> np.ndarray:
@@ -217,13 +228,10 @@ class Renderer:
         wall = (~hit).reshape(n, n)
         lit = cv2.resize(lit, (w, h), interpolation=cv2.INTER_LINEAR)
         wall = cv2.resize(wall.astype(np.float32), (w, h), interpolation=cv2.INTER_LINEAR)
-        planes = []
-        for k in range(3):
-            v = (1.0 - wall) * CLOTH[k] * lit + wall * WALL[k] + self._weave
-            planes.append(np.clip(np.rint(v), 0, 255).astype(np.uint8))
+        vig = self._vig
         if channels == 1:
-            v = (1.0 - wall) * grey(CLOTH) * lit + wall * grey(WALL) + self._weave
-            return np.clip(np.rint(v), 0, 255).astype(np.uint8)
+            return ((1.0 - wall) * grey(CLOTH) * lit + wall * grey(WALL) + self._weave) * vig
+        planes = [((1.0 - wall) * CLOTH[k] * lit + wall * WALL[k] + self._weave) * vig for k in range(3)]
         return cv2.merge(planes)
 
     # --- the frame ----------------------------------------------------------
@@ -231,25 +239,62 @@ class Renderer:
                window: tuple[int, int, int, int] | None = None, dt: float | None = None) -> np.ndarray:
         """One frame (or the *window* x, y, w, h of one) of *solids* seen by *camera*.
 
-        *dt* is the time since the last frame, for the automatic gain; None
-        lets the gain settle at once (a first frame, or a still observer).
+        *dt* is the time since the last frame, for the automatic gain, which
+        acts on the next frame from what it measured on this one (a camera's
+        AGC loop).  None lets the gain settle at once (a first frame, or a
+        still observer): the frame is then measured and drawn again.
         """
         if tuple(camera.size) != self.size:
             raise ValueError(f"renderer is {self.size}, camera is {camera.size}")
         ch = 3 if colour else 1
         x0, y0, ww, hh = self._clip(window)
         cam = camera if window is None else camera.window(x0, y0, ww, hh)
-        img = self._background(camera, ch)[y0:y0 + hh, x0:x0 + ww].copy()
+        solids = [s for s in solids if s.material in ALBEDO]
+        settle = self.gain is None or dt is None
+        step = self._step(1.0 if self.gain is None else self.gain)
+        img = self._frame(camera, cam, solids, x0, y0, ww, hh, ch, step)
+        if window is None or self.gain is None:
+            level = float(img[::8, ::8].mean()) / (step * self.GAIN_STEP) / (self._vig_mean(x0, y0, ww, hh))
+            want = min(max(self.sensor.agc_target / max(level, 1.0), self.sensor.gain[0]), self.sensor.gain[1])
+            if settle:
+                self.gain = want
+                if self._step(want) != step:
+                    step = self._step(want)
+                    img = self._frame(camera, cam, solids, x0, y0, ww, hh, ch, step)
+            else:
+                self.gain += (want - self.gain) * (1.0 - math.exp(-max(dt, 0.0) / self.sensor.agc_tau))
+        # the sensor's noise, from the seeded bank at a seeded offset
+        ox, oy = (int(v) for v in self._rng.integers(0, self.PAD, 2))
+        sl = (slice(oy + y0, oy + y0 + hh), slice(ox + x0, ox + x0 + ww))
+        cv2.add(img, self._noise_pos[ch][sl], dst=img)
+        cv2.subtract(img, self._noise_neg[ch][sl], dst=img)
+        self.frames += 1
+        return img
+
+    def _step(self, gain: float) -> int:
+        return max(1, int(round(gain / self.GAIN_STEP)))
+
+    def _vig_mean(self, x0, y0, ww, hh) -> float:
+        key = (x0, y0, ww, hh)
+        cache = self.__dict__.setdefault("_vig_means", {})
+        v = cache.get(key)
+        if v is None:
+            v = cache[key] = max(float(self._vig[y0:y0 + hh:8, x0:x0 + ww:8].mean()), 1e-3)
+        return v
+
+    def _frame(self, camera, cam, solids, x0, y0, ww, hh, ch, step) -> np.ndarray:
+        """Background, shadows, faces and grain at one gain step (no noise yet)."""
+        img = self._background(camera, ch, step)[y0:y0 + hh, x0:x0 + ww].copy()
         mask = self._mask[:hh, :ww]
         mask[:] = 0
-        box = self._draw(cam, solids, img, mask, ch)
+        box = self._draw(cam, solids, img, mask, ch, step * self.GAIN_STEP, x0, y0)
         if box is not None:          # grain where wood was drawn, inside the wood's bounding box only
             bx0, by0, bx1, by1 = box
             win = (slice(by0, by1), slice(bx0, bx1))
             sl = (slice(y0 + by0, y0 + by1), slice(x0 + bx0, x0 + bx1))
             part, m = img[win], mask[win]
             cv2.copyTo(cv2.multiply(part, self._grain[ch][sl], scale=1.0 / 128.0), m, part)
-        return self._sense(img, x0, y0, ch, dt, full=window is None)
+        return img
 
     def _clip(self, window) -> tuple[int, int, int, int]:
         w, h = self.size
@@ -265,64 +310,77 @@ class Renderer:
             raise ValueError(f"window {window!r} lies outside the {w}x{h} image")
         return x, y, x1 - x, y1 - y
 
-    def _draw(self, cam: PinholeCamera, solids, img: np.ndarray, mask: np.ndarray, ch: int):
+    def _vignette_at(self, polys: np.ndarray, x0: int, y0: int) -> np.ndarray:
+        """The vignetting factor at each polygon's centroid (polys in fixed-point window pixels)."""
+        h, w = self._vig.shape
+        c = polys.mean(axis=1) / _ONE
+        u = np.clip(np.rint(c[:, 0]).astype(np.int64) + x0, 0, w - 1)
+        v = np.clip(np.rint(c[:, 1]).astype(np.int64) + y0, 0, h - 1)
+        return self._vig[v, u]
+
+    def _draw(self, cam: PinholeCamera, solids, img: np.ndarray, mask: np.ndarray, ch: int,
+              gain: float, x0: int, y0: int):
         """Shadows, then faces far to near; returns the bounding box (x0, y0, x1, y1) of the wood drawn, or None."""
-        solids = [s for s in solids if s.material in ALBEDO]
         n = len(solids)
         if n == 0:
             return None
-        mats = np.stack([s.pose.matrix for s in solids])                    # n,4,4
+        mats = np.array([s.pose.matrix for s in solids])                     # n,4,4
         rot, ctr = mats[:, :3, :3], mats[:, :3, 3]
         half = np.array([s.size for s in solids], dtype=float) / 2.0         # n,3
-        corners = np.einsum("nij,nkj->nki", rot, _SIGNS[None] * half[:, None, :]) + ctr[:, None, :]
+        corners = np.matmul(_SIGNS[None] * half[:, None, :], rot.transpose(0, 2, 1)) + ctr[:, None, :]
         cpos = cam.position
         lamp = self.lamp
-        # --- cast shadows on the table (only from what stands below the lamp)
         hh, ww = img.shape[:2]
         below = corners[:, :, 2].max(axis=1) < lamp.position[2] - 1.0
-        if below.any():
-            sh = lamp.shadow_of(corners[below].reshape(-1, 3))
-            uv = cam.project(sh).reshape(-1, 8, 2)
-            seen = np.isfinite(uv).all(axis=(1, 2))
-            seen[seen] &= _inside(uv[seen], ww, hh)
-            col_sh = self._shadow_colour[ch]
-            for poly in (uv[seen] * _ONE).astype(np.int32):
-                cv2.fillConvexPoly(img, cv2.convexHull(poly), col_sh, cv2.LINE_AA, _SHIFT)
+        nb = int(below.sum())
+        pts = corners.reshape(-1, 3)
+        if nb:
+            pts = np.concatenate([pts, lamp.shadow_of(corners[below].reshape(-1, 3))])
+        uv_all = cam.project(pts)                                           # one projection for all
+        uv = uv_all[: 8 * n].reshape(n, 8, 2)
+        # --- cast shadows on the table (only from what stands below the lamp)
+        if nb:
+            suv = uv_all[8 * n:].reshape(nb, 8, 2)
+            seen = np.isfinite(suv).all(axis=(1, 2))
+            seen[seen] &= _inside(suv[seen], ww, hh)
+            if seen.any():
+                fixed = (suv[seen] * _ONE).astype(np.int32)
+                cols = (self._shadow_albedo[ch][None, :] * (gain * self._vignette_at(fixed, x0, y0))[:, None]).tolist()
+                for poly, col in zip(fixed, cols):
+                    cv2.fillConvexPoly(img, cv2.convexHull(poly), col, cv2.LINE_AA, _SHIFT)
         # --- faces
         normals = rot[:, :, _FACE_AXIS].transpose(0, 2, 1) * _FACE_SIGN[None, :, None]     # n,6,3
         fc = ctr[:, None, :] + normals * half[:, _FACE_AXIS, None]                             # n,6,3
         facing = np.einsum("nfk,nfk->nf", cpos - fc, normals) > 1e-9
-        uv = cam.project(corners.reshape(-1, 3)).reshape(n, 8, 2)
         ok = np.isfinite(uv).all(axis=(1, 2)) & (cam.depth(ctr) > NEAR)
         facing &= ok[:, None]
-        # drop faces that touch an equal, opposite face of the same owner (inside a part)
         vi, vf = np.nonzero(facing)
         if len(vi) == 0:
             return None
-        owners = np.array([zlib.crc32(s.owner.encode()) for s in solids])
-        area = np.stack([half[:, 1] * half[:, 2], half[:, 0] * half[:, 2], half[:, 0] * half[:, 1]], 1)[:, _FACE_AXIS]
-        vfc, vn = fc[vi, vf], normals[vi, vf]
-        allfc, alln = fc.reshape(-1, 3), normals.reshape(-1, 3)
-        d2 = (vfc ** 2).sum(1)[:, None] + (allfc ** 2).sum(1)[None, :] - 2.0 * vfc @ allfc.T
-        inside = ((d2 < 0.25) & (vn @ alln.T < -0.99)
-                  & (owners[vi][:, None] == np.repeat(owners, 6)[None, :])
-                  & (np.abs(area[vi, vf][:, None] - area.reshape(-1)[None, :]) < 1.0))
-        keep = ~inside.any(axis=1)
-        vi, vf = vi[keep], vf[keep]
-        dist = np.einsum("ik,ik->i", fc[vi, vf] - cpos, fc[vi, vf] - cpos)
-        order = np.argsort(-dist, kind="stable")
+        # drop faces shared by two equal boxes of the same owner (inside a part): a face is
+        # inside when a twin box's centre sits where the box would continue through it
+        owners = [s.owner for s in solids]
+        if len(set(owners)) < n:
+            own = np.unique(owners, return_inverse=True)[1]
+            beyond = fc[vi, vf] + normals[vi, vf] * half[vi, _FACE_AXIS[vf]][:, None]          # m,3
+            d2 = ((beyond[:, None, :] - ctr[None, :, :]) ** 2).sum(-1)                           # m,n
+            twin = (d2 < 0.25) & (own[vi][:, None] == own[None, :]) & (np.abs(half[vi][:, None, :] - half[None]).max(-1) < 0.5)
+            keep = ~twin.any(axis=1)
+            vi, vf = vi[keep], vf[keep]
+        d = fc[vi, vf] - cpos
+        order = np.argsort(-np.einsum("ik,ik->i", d, d), kind="stable")
         vi, vf = vi[order], vf[order]
-        light = lamp.light(fc[vi, vf], normals[vi, vf])
         polys = uv[vi[:, None], _FACES[vf]]                                                 # m,4,2
         seen = _inside(polys, ww, hh)
-        vi, light, polys = vi[seen], light[seen], np.rint(polys[seen] * _ONE).astype(np.int32)
+        vi, vf, polys = vi[seen], vf[seen], np.rint(polys[seen] * _ONE).astype(np.int32)
         if len(vi) == 0:
             return None
+        light = lamp.light(fc[vi, vf], normals[vi, vf]) * gain * self._vignette_at(polys, x0, y0)
         mat = np.array([_MATERIAL_INDEX[s.material] for s in solids])
         is_wood = mat == _WOOD
-        gain = np.where(is_wood, [self._tone(s.owner) if w else 1.0 for s, w in zip(solids, is_wood)], 1.0)
+        tone = np.array([self._tone(s.owner) if w else 1.0 for s, w in zip(solids, is_wood)])
         albedo = (_ALBEDO_GREY if ch == 1 else _ALBEDO_BGR)[mat[vi]]
-        cols = (albedo * (light * gain[vi])[:, None]).tolist()
+        cols = (albedo * (light * tone[vi])[:, None]).tolist()
         woods = is_wood[vi]
         if not woods.any():
             for poly, col in zip(polys, cols):
@@ -341,23 +399,3 @@ class Renderer:
         if (hi <= lo).any():
             return None
         return int(lo[0]), int(lo[1]), int(hi[0]), int(hi[1])
-
-    def _sense(self, img: np.ndarray, x0: int, y0: int, ch: int, dt: float | None, full: bool) -> np.ndarray:
-        """Vignetting and automatic gain in one multiply, then the noise (§4.3: a CCD with AGC)."""
-        hh, ww = img.shape[:2]
-        vig = self._vig[ch][y0:y0 + hh, x0:x0 + ww]
-        s = self.sensor
-        if full or self.gain is None:
-            level = float(img[::8, ::8].mean()) * (self._vig_level if full else float(vig[::8, ::8].mean()) / 255.0)
-            want = min(max(s.agc_target / max(level, 1.0), s.gain[0]), s.gain[1])
-            if self.gain is None or dt is None:
-                self.gain = want
-            else:
-                self.gain += (want - self.gain) * (1.0 - math.exp(-max(dt, 0.0) / s.agc_tau))
-        out = cv2.multiply(img, vig, scale=self.gain / 255.0)
-        ox, oy = (int(v) for v in self._rng.integers(0, self.PAD, 2))
-        sl = (slice(oy + y0, oy + y0 + hh), slice(ox + x0, ox + x0 + ww))
-        cv2.add(out, self._noise_pos[ch][sl], dst=out)
-        cv2.subtract(out, self._noise_neg[ch][sl], dst=out)
-        self.frames += 1
-        return out
