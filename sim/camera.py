@@ -135,6 +135,23 @@ class PinholeCamera:
             uv[behind] = np.nan
         return uv
 
+    def project_fast(self, points) -> np.ndarray:
+        """The same projection as :meth:`project`, in numpy, for the renderer's inner loop.
+
+        ``cv2.projectPoints`` computes its Jacobian on every call from Python
+        (most of its cost); with no lens distortion the pinhole is three lines.
+        ``tests/test_camera.py`` checks the two agree.
+        """
+        pc = self.to_camera(points)
+        z = pc[:, 2]
+        cx, cy = self.centre
+        with np.errstate(divide="ignore", invalid="ignore"):
+            uv = np.empty((len(pc), 2))
+            uv[:, 0] = self.focal * pc[:, 0] / z + cx
+            uv[:, 1] = self.focal * pc[:, 1] / z + cy
+        uv[z <= NEAR] = np.nan
+        return uv
+
     def ray(self, u: float, v: float) -> np.ndarray:
         """The unit world direction through pixel (u, v)."""
         cx, cy = self.centre

@@ -336,7 +336,7 @@ class Renderer:
         pts = corners.reshape(-1, 3)
         if nb:
             pts = np.concatenate([pts, lamp.shadow_of(corners[below].reshape(-1, 3))])
-        uv_all = cam.project(pts)                                           # one projection for all
+        uv_all = cam.project_fast(pts)                                      # one projection for all
         uv = uv_all[: 8 * n].reshape(n, 8, 2)
         # --- cast shadows on the table (only from what stands below the lamp)
         if nb:
@@ -352,21 +352,25 @@ class Renderer:
         normals = rot[:, :, _FACE_AXIS].transpose(0, 2, 1) * _FACE_SIGN[None, :, None]     # n,6,3
         fc = ctr[:, None, :] + normals * half[:, _FACE_AXIS, None]                             # n,6,3
         facing = np.einsum("nfk,nfk->nf", cpos - fc, normals) > 1e-9
-        ok = np.isfinite(uv).all(axis=(1, 2)) & (cam.depth(ctr) > NEAR)
+        ok = np.isfinite(uv).all(axis=(1, 2))
         facing &= ok[:, None]
         vi, vf = np.nonzero(facing)
         if len(vi) == 0:
             return None
         # drop faces shared by two equal boxes of the same owner (inside a part): a face is
         # inside when a twin box's centre sits where the box would continue through it
-        owners = [s.owner for s in solids]
-        if len(set(owners)) < n:
-            own = np.unique(owners, return_inverse=True)[1]
+        ids: dict[str, int] = {}
+        own = np.array([ids.setdefault(s.owner, len(ids)) for s in solids])
+        if len(ids) < n:
             beyond = fc[vi, vf] + normals[vi, vf] * half[vi, _FACE_AXIS[vf]][:, None]          # m,3
-            d2 = ((beyond[:, None, :] - ctr[None, :, :]) ** 2).sum(-1)                           # m,n
-            twin = (d2 < 0.25) & (own[vi][:, None] == own[None, :]) & (np.abs(half[vi][:, None, :] - half[None]).max(-1) < 0.5)
-            keep = ~twin.any(axis=1)
-            vi, vf = vi[keep], vf[keep]
+            d2 = (beyond ** 2).sum(1)[:, None] + (ctr ** 2).sum(1)[None, :] - 2.0 * beyond @ ctr.T   # m,n
+            near = d2 < 0.25
+            if near.any():
+                r, c = np.nonzero(near)
+                twin = (own[vi[r]] == own[c]) & (np.abs(half[vi[r]] - half[c]).max(axis=1) < 0.5)
+                keep = np.ones(len(vi), bool)
+                keep[r[twin]] = False
+                vi, vf = vi[keep], vf[keep]
         d = fc[vi, vf] - cpos
         order = np.argsort(-np.einsum("ik,ik->i", d, d), kind="stable")
         vi, vf = vi[order], vf[order]

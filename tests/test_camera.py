@@ -121,3 +121,13 @@ def test_a_transform_pose_round_trips():
     cam = PinholeCamera(pose, 500.0, (64, 48))
     assert cam.position == pytest.approx((1.0, 2.0, 3.0))
     assert cam.depth([cam.position + 50.0 * cam.forward])[0] == pytest.approx(50.0)
+
+
+def test_the_renderers_fast_projection_is_the_same_pinhole():
+    cam = PinholeCamera(aimed((10.0, 400.0, 30.0), 600.0, 12.0, 35.0), 880.0, (640, 480))
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(-300.0, 300.0, (200, 3)) + (10.0, 400.0, 30.0)
+    pts = np.vstack([pts, cam.position - 100.0 * cam.forward])          # one behind the camera
+    a, b = cam.project(pts), cam.project_fast(pts)
+    assert np.array_equal(np.isnan(a), np.isnan(b)) and np.isnan(b[-1]).all()
+    assert np.allclose(a[:-1], b[:-1], atol=1e-9)
