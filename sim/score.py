@@ -60,9 +60,12 @@ class Target:
     def from_header(data: dict, locations: dict[str, Transform], cube: float) -> "Target":
         """From the plan's ``; somass-target: {...}`` header (docs/planner.md).
 
-        Keys: ``parts`` (name → list of ``[i, j, k]``), optional ``figure``
-        (list of cells), ``origin`` (a location name, default ``"centre"``, or
-        ``[x, y, z, yaw]``), ``cube`` (default the cell's), ``name``.
+        Keys (the planner's, docs/planner.md): ``cells`` (part name → list of
+        ``[i, j, k]`` figure cells; ``parts`` is accepted too), ``offset``
+        (added to every cell to put it on the grid around the origin, default
+        ``[0, 0, 0]``), ``origin`` (a location name, default ``"centre"``, or
+        ``[x, y, z, yaw]``), ``cube`` (default the cell's), ``figure`` (a name,
+        or a list of cells when no part cells are given).
         """
         if not isinstance(data, dict):
             raise TargetError("somass-target: expected a JSON object")
@@ -82,18 +85,30 @@ class Target:
                 raise TargetError(f"somass-target: field {where}: expected a list of [i, j, k] integer cells")
             return frozenset(tuple(c) for c in v)
 
+        off = data.get("offset", [0, 0, 0])
+        if not (isinstance(off, list) and len(off) == 3 and all(isinstance(v, (int, float)) for v in off)
+                and all(float(v).is_integer() for v in off)):
+            raise TargetError("somass-target: field offset: expected 3 whole numbers")
+        d = tuple(int(v) for v in off)
+
+        def moved(cs: frozenset[Cell3]) -> frozenset[Cell3]:
+            return frozenset((c[0] + d[0], c[1] + d[1], c[2] + d[2]) for c in cs)
+
         parts = None
-        if "parts" in data:
-            if not isinstance(data["parts"], dict):
-                raise TargetError("somass-target: field parts: expected an object of part name -> cells")
-            parts = {str(k): cells(v, f"parts.{k}") for k, v in data["parts"].items()}
-        figure = cells(data["figure"], "figure") if "figure" in data else None
+        key = "cells" if "cells" in data else "parts"
+        if key in data:
+            if not isinstance(data[key], dict):
+                raise TargetError(f"somass-target: field {key}: expected an object of part name -> cells")
+            parts = {str(k): moved(cells(v, f"{key}.{k}")) for k, v in data[key].items()}
+        figure = data.get("figure")
+        figure = moved(cells(figure, "figure")) if isinstance(figure, list) else None
         if parts is None and figure is None:
             raise TargetError("somass-target: needs parts or figure")
         c = data.get("cube", cube)
         if not isinstance(c, (int, float)) or c <= 0:
             raise TargetError("somass-target: field cube: expected a positive number")
-        return Target(o, float(c), parts, figure, str(data.get("name", "")))
+        name = data.get("figure") if isinstance(data.get("figure"), str) else data.get("name", "")
+        return Target(o, float(c), parts, figure, str(name))
 
 
 @dataclass(frozen=True)

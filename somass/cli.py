@@ -259,6 +259,47 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
 
 # --- execution: run (issue 5) -----------------------------------------------
 
+
+@cli.command("run")
+@click.argument("plan")
+@click.option("--cell", "cell", type=click.Path(dir_okay=False), default=None,
+              help="The cell file (default: plans/cells/default.toml).")
+@click.option("--seed", type=int, default=0, show_default=True, help="The run's seed (disturbances, errors, noise).")
+@click.option("--shape", "shape", type=click.Path(dir_okay=False), default=None,
+              help="Score against this figure instead of the plan's somass-target header.")
+@click.option("--json", "as_json", is_flag=True, help="Make the last line of stdout a JSON summary.")
+@click.option("--trace", "trace", type=click.Path(dir_okay=False), default=None,
+              help="Write one JSONL record per module call.")
+@click.option("--frames", "frames", type=click.Path(file_okay=False), default=None,
+              help="Save the overview camera's frames (PNG) into this directory.")
+@click.option("--video", "video", type=click.Path(dir_okay=False), default=None,
+              help="Save the overview camera's frames as an MP4 video.")
+@click.option("--fps", type=float, default=5.0, show_default=True, help="Frames per simulated second for --frames/--video.")
+@click.option("--yaw", "yaw", type=click.Choice(["auto", "right", "vplus"]), default="auto", show_default=True,
+              help="How RZ turns the hand: right-handed (somass planner plans) or V+ (thesis plans); "
+                   "auto: right-handed when the plan has a somass-target header.")
+def run_cmd(plan: str, cell: str | None, seed: int, shape: str | None, as_json: bool, trace: str | None,
+            frames: str | None, video: str | None, fps: float, yaw: str) -> None:
+    """Check a plan, build the cell from the seed, run the plan and score the assembly (thesis §4.1.3, §7.2).
+
+    Exit 0 for a verified assembly (or a plan without a target that ran
+    without error), 1 when the assembly failed or a module failed, 2 on bad input.
+    """
+    from sim.session import open_session
+    from somass.execution import RunError, run_plan_file
+
+    try:
+        summary = run_plan_file(plan, open_session, cell=cell, seed=seed, shape=shape, trace=trace, frames=frames,
+                                video=video, fps=fps, yaw=yaw, echo=click.echo)
+    except RunError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    if as_json:
+        import json
+
+        click.echo(json.dumps(summary, sort_keys=True))
+    raise SystemExit(EXIT_OK if summary["ok"] else EXIT_FAILED)
+
 # --- vision (issue 6) --------------------------------------------------------
 
 

@@ -7,12 +7,19 @@ table serves for regrasps (``zmanip``), and padding gaps left by the planner
 absorb the parts' dimensional tolerance (``zput``).  The exact meaning of
 every argument is in ``docs/module-arguments.md``.
 
-Only the specifications are registered so far; each implementation raises
-:class:`~somass.registry.NotImplementedYet` until its issue lands.
+The modules use only the devices of ``ctx.cell`` (the arm, its gripper and
+the edge), the plan's arguments and constants of their own design (the safe
+height, the sweep speeds and margins below).  None senses anything but the
+finger sensor: that is SOMASS (§4.1.3).  A broken assumption that the finger
+sensor or the force-limited z axis can notice stops the module with a
+:class:`~somass.registry.ModuleFailure` naming it.
 """
 from __future__ import annotations
 
-from somass.registry import NotImplementedYet, behaviour, param
+import math
+
+from somass.lang.values import Transform
+from somass.registry import ModuleFailure, behaviour, param
 
 _FAMILY = "somass"
 
@@ -28,7 +35,7 @@ _FAMILY = "somass"
     family=_FAMILY,
 )
 def sinit(ctx):
-    raise NotImplementedYet("sinit")
+    return _sinit(ctx)
 
 
 @behaviour(
@@ -44,7 +51,7 @@ def sinit(ctx):
     family=_FAMILY,
 )
 def zjustz(ctx, loc, n):
-    raise NotImplementedYet("zjustz")
+    return _zjustz(ctx, loc, n)
 
 
 @behaviour(
@@ -65,7 +72,7 @@ def zjustz(ctx, loc, n):
     family=_FAMILY,
 )
 def zpcalc(ctx, origin, loc, x, y, padx, pady, mode):
-    raise NotImplementedYet("zpcalc")
+    return _zpcalc(ctx, origin, loc, x, y, padx, pady, mode)
 
 
 @behaviour(
@@ -89,7 +96,7 @@ def zpcalc(ctx, origin, loc, x, y, padx, pady, mode):
     family=_FAMILY,
 )
 def zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
-    raise NotImplementedYet("zpatget")
+    return _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2)
 
 
 @behaviour(
@@ -104,7 +111,7 @@ def zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
     family=_FAMILY,
 )
 def zget(ctx, loc):
-    raise NotImplementedYet("zget")
+    return _pick(ctx, "zget", loc, snaps=2)
 
 
 @behaviour(
@@ -117,7 +124,7 @@ def zget(ctx, loc):
     family=_FAMILY,
 )
 def zpick(ctx, loc):
-    raise NotImplementedYet("zpick")
+    return _pick(ctx, "zpick", loc, snaps=1)
 
 
 @behaviour(
@@ -142,7 +149,7 @@ def zpick(ctx, loc):
     family=_FAMILY,
 )
 def zmanip(ctx, table, g1, x1, y1, z1, g2, x2, y2, z2):
-    raise NotImplementedYet("zmanip")
+    return _zmanip(ctx, table, g1, x1, y1, z1, g2, x2, y2, z2)
 
 
 @behaviour(
@@ -156,4 +163,291 @@ def zmanip(ctx, table, g1, x1, y1, z1, g2, x2, y2, z2):
     family=_FAMILY,
 )
 def zput(ctx, loc):
-    raise NotImplementedYet("zput")
+    return _zput(ctx, loc)
+
+
+# --- implementation -----------------------------------------------------------
+# Constants of the modules' own design (DESIGN §2: a module knows its own
+# heights and speeds, never the world's state).
+
+SAFE_Z = 200.0        #: mm, the height the hand travels at between operations (sinit)
+TRANSIT_SPEED = 300.0  #: mm/s, free motions
+SWEEP_SPEED = 80.0     #: mm/s, sweeps: quasi-static, 50-100 mm/s in SOMASS (§4.8)
+TOUCH_SPEED = 20.0     #: mm/s, the last part of a descent onto a part to grasp
+PUT_SPEED = 100.0      #: mm/s, a put-down's descent, until the force-limited z axis is stopped
+APPROACH = 20.0        #: mm above the goal where the slow descent starts
+SWEEP_CLEAR = 15.0     #: mm the tool point is kept above the part's top while sweeping
+SWEEP_START = 60.0     #: mm beyond the nominal face where a sweep starts (covers ±30 mm)
+SETTLE = 6.0           #: mm, the end of a sweep, done slowly
+SETTLE_SPEED = 10.0    #: mm/s
+ROUNDS = 2             #: the four sweeps are made twice: the first squares the part up, the second places it
+OVERSHOOT = 0.0        #: mm the first sweep of a pass goes past its face (see _zpatget)
+BACK_OFF = 60.0        #: mm the hand withdraws along its own axis after a release on the regrasp table
+WIDTH_TOL = 2.5        #: mm, how far the closed jaw may read from the nominal cube and still hold one
+
+
+def _devices(ctx, name: str, edge: bool = False):
+    cell = ctx.cell
+    if cell.hand is None or cell.gripper is None:
+        raise ModuleFailure(name, "the cell has no arm with a gripper")
+    if edge and cell.edge is None:
+        raise ModuleFailure(name, "the cell has no sweeping edge")
+    return cell.hand, cell.gripper, cell.edge
+
+
+def _go(arm, loc: Transform, speed: float) -> None:
+    arm.speed = speed
+    arm.move_to(loc)
+    arm.wait()
+
+
+def _at_z(loc: Transform, z: float) -> Transform:
+    x, y, _ = loc.position
+    return loc.shift(0.0, 0.0, z - loc.position[2])
+
+
+def _tool(ctx, loc: Transform) -> Transform:
+    """The tool point for a location whose z is the grasp point (top face of the grasped cube)."""
+    return loc.shift(0.0, 0.0, -ctx.cube / 2.0)
+
+
+def _up(arm, z: float = SAFE_Z) -> None:
+    """Straight up (or down) to height *z*, keeping x, y and the hand's orientation."""
+    here = arm.here()
+    _go(arm, _at_z(here, z), TRANSIT_SPEED)
+
+
+def _descend(arm, goal: Transform, speed: float = TOUCH_SPEED, approach: float | None = APPROACH) -> float:
+    """Down to *goal*: fast to *approach* above it, then at *speed*, force limited.
+
+    Returns how far above *goal* the z axis was stopped (0 when it got there).
+    """
+    if approach is not None:
+        _go(arm, goal.shift(0.0, 0.0, approach), TRANSIT_SPEED)
+    _go(arm, goal, speed)
+    return arm.here().position[2] - goal.position[2]
+
+
+def _travel(arm, goal: Transform, approach_dir=(0.0, 0.0, 1.0), distance: float = 0.0) -> None:
+    """From wherever the hand is to *goal*, going via the safe height.
+
+    The hand rises, turns into *goal*'s orientation over the point it will
+    come down to (``goal`` moved by *distance* along *approach_dir*), and
+    comes down there; the last stretch into *goal* is left to the caller.
+    """
+    _up(arm)
+    start = goal.shift(*(distance * c for c in approach_dir))
+    _go(arm, _at_z(start, max(SAFE_Z, start.position[2])), TRANSIT_SPEED)
+
+
+def _check_grip(ctx, name: str, what: str) -> None:
+    g = ctx.cell.gripper
+    w = g.width
+    if not g.holding or abs(w - ctx.cube) > WIDTH_TOL:
+        raise ModuleFailure(name, f"the part was not under the fingers at the {what} "
+                                  f"(the jaw closed to {w:.1f} mm for a {ctx.cube:g} mm cube)")
+
+
+def _sinit(ctx):
+    arm, gripper, edge = _devices(ctx, "sinit")
+    gripper.open()
+    gripper.wait()
+    if edge is not None:
+        edge.lift()
+    _up(arm)
+    if ctx.cell.head is not None:
+        try:
+            ctx.cell.head.move_to("home")
+            ctx.cell.head.wait()
+        except (KeyError, ValueError) as exc:
+            raise ModuleFailure("sinit", f"the camera head cannot go home ({exc})") from None
+    return None
+
+
+def _zjustz(ctx, loc, n):
+    n = float(n)
+    if not n > 0:
+        raise ModuleFailure("zjustz", f"n must be a positive number of cubes, not {n:g}")
+    cur = loc.get()
+    if not isinstance(cur, Transform):
+        raise ModuleFailure("zjustz", f"{loc.name} is not a location")
+    loc.set(_at_z(cur, n * ctx.cube))
+    return None
+
+
+def _zpcalc(ctx, origin, loc, x, y, padx, pady, mode):
+    if not isinstance(origin, Transform):
+        raise ModuleFailure("zpcalc", "origin is not a location")
+    if isinstance(mode, bool) or not isinstance(mode, (int, float)) or not math.isfinite(mode) or mode < 0:
+        raise ModuleFailure("zpcalc", f"mode {mode!r} is not a put-down mode it knows (drop)")
+    c = ctx.cube
+    loc.set(origin @ Transform.trans(float(x) * c + float(padx), float(y) * c + float(pady), 0.0))
+    return None
+
+
+def _axes(loc: Transform, e: Transform):
+    """For one zpatget pass: the unit vectors (in the table plane, world frame) of the
+    edge's line and of the loc axis it constrains, and which loc axis that is (0 x, 1 y)."""
+    o = loc @ e
+    d = o.matrix[:2, 0]
+    lx, ly = loc.matrix[:2, 0], loc.matrix[:2, 1]
+    if abs(d @ lx) < abs(d @ ly):   # the edge lies along loc's y: it constrains x
+        return d, lx, 0
+    return d, ly, 1
+
+
+def _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
+    """Four sweeps of the edge (figure 4-6): low then high side of each pass."""
+    arm, gripper, edge = _devices(ctx, "zpatget", edge=True)
+    c = ctx.cube
+    edge.lift()
+    gripper.open()
+    gripper.wait()
+    gx, gy, gz = loc.position
+    ranges = [(float(lo1) * c, float(hi1) * c), (float(lo2) * c, float(hi2) * c)]
+    z = gz + SWEEP_CLEAR
+    thick = getattr(edge, "thickness", 10.0)
+    for k, (e, (lo, hi)) in enumerate(((e1, ranges[0]), (e2, ranges[1])) * ROUNDS):
+        k %= 2
+        d, n, axis = _axes(loc, e)
+        olo, ohi = ranges[1 - k]
+        m = loc.matrix[:2, 1 - axis]
+        mid = (olo + ohi) / 2.0
+        # The hand's y axis carries the edge; turn it along d.
+        yaw = math.degrees(math.atan2(d[1], d[0])) - 90.0
+        start_off = SWEEP_START + 0.35 * (ohi - olo)
+        for face, side in ((lo, -1.0), (hi, 1.0)):
+            stop = face + side * thick / 2.0
+            begin = stop + side * start_off
+            if side < 0:
+                # The first sweep of a pass pushes on past the face, so the second has a
+                # long push to make, long enough to square the part against the edge.
+                stop += OVERSHOOT
+            p0 = (gx + begin * n[0] + mid * m[0], gy + begin * n[1] + mid * m[1])
+            p1 = (gx + stop * n[0] + mid * m[0], gy + stop * n[1] + mid * m[1])
+            here = arm.here()
+            if here.position[2] < z + 1.0:
+                _go(arm, _at_z(here, z + 60.0), TRANSIT_SPEED)
+            _go(arm, Transform.xyz_rz(p0[0], p0[1], z + 60.0, yaw), TRANSIT_SPEED)
+            _go(arm, Transform.xyz_rz(p0[0], p0[1], z, yaw), TRANSIT_SPEED)
+            edge.lower()
+            # Slow for the last few mm, so the part does not slide on past the face.
+            q = (p1[0] + side * SETTLE * n[0], p1[1] + side * SETTLE * n[1])
+            _go(arm, Transform.xyz_rz(q[0], q[1], z, yaw), SWEEP_SPEED)
+            _go(arm, Transform.xyz_rz(p1[0], p1[1], z, yaw), SETTLE_SPEED)
+            edge.lift()
+            _go(arm, Transform.xyz_rz(p0[0], p0[1], z, yaw), TRANSIT_SPEED)
+    _up(arm)
+    return None
+
+
+def _pick(ctx, name: str, loc, snaps: int):
+    """zget (two snaps, figure 4-7) and zpick (one)."""
+    arm, gripper, _ = _devices(ctx, name)
+    if not isinstance(loc, Transform):
+        raise ModuleFailure(name, "loc is not a location")
+    if gripper.holding:
+        raise ModuleFailure(name, "the hand is already holding a part")
+    tool = _tool(ctx, loc)
+    gripper.open()
+    gripper.wait()
+    _travel(arm, tool)
+    stopped = _descend(arm, tool)
+    if stopped > 2.0:
+        raise ModuleFailure(name, f"the fingers landed on something {stopped:.1f} mm above the grasp "
+                                  "(the part was not under the fingers)")
+    if snaps == 2:
+        gripper.close()
+        gripper.wait()
+        _check_grip(ctx, name, "first snap")
+        gripper.open()
+        gripper.wait()
+        arm.speed = TRANSIT_SPEED
+        arm.rotate(90.0)
+        arm.wait()
+        gripper.close()
+        gripper.wait()
+        _check_grip(ctx, name, "second snap")
+        gripper.open()
+        gripper.wait()
+        arm.rotate(-90.0)
+        arm.wait()
+    gripper.close()
+    gripper.wait()
+    _check_grip(ctx, name, "snap" if snaps < 2 else "grasp")
+    _up(arm)
+    if not gripper.holding:
+        raise ModuleFailure(name, "the part slipped out of the fingers while lifting")
+    return None
+
+
+def _approach_dir(loc: Transform) -> tuple[float, float, float]:
+    """The direction the hand withdraws in: its own z axis (up for a vertical grasp)."""
+    a = loc.matrix[:3, 2]
+    return (float(a[0]), float(a[1]), float(a[2]))
+
+
+def _place(ctx, name: str, tool: Transform) -> float:
+    """Bring the held part to *tool* (force limited), let go; returns how high it was stopped."""
+    arm, gripper, _ = _devices(ctx, name)
+    a = _approach_dir(tool)
+    side = abs(a[2]) < 0.5
+    if side:
+        _travel(arm, tool, a, BACK_OFF)
+        _go(arm, tool.shift(*(BACK_OFF * v for v in a)).shift(0.0, 0.0, APPROACH), TRANSIT_SPEED)
+        _go(arm, tool.shift(0.0, 0.0, APPROACH), TRANSIT_SPEED)
+    else:
+        _travel(arm, tool)
+    # Where the support is, the module does not know (drop mode, docs/module-arguments.md):
+    # it comes down at PUT_SPEED until the force-limited z axis is stopped.
+    stopped = _descend(arm, tool, PUT_SPEED, None)
+    gripper.open()
+    gripper.wait()
+    if side:
+        _go(arm, arm.here().shift(*(BACK_OFF * v for v in a)), TRANSIT_SPEED)
+    _up(arm)
+    return stopped
+
+
+def _zmanip(ctx, table, g1, x1, y1, z1, g2, x2, y2, z2):
+    arm, gripper, _ = _devices(ctx, "zmanip")
+    if not gripper.holding:
+        raise ModuleFailure("zmanip", "the hand is empty (the part is not in the hand)")
+    c = ctx.cube
+    put = _tool(ctx, table @ Transform.trans(float(x1) * c, float(y1) * c, float(z1) * c) @ g1)
+    stopped = _place(ctx, "zmanip", put)
+    if stopped > c / 2:
+        raise ModuleFailure("zmanip", f"the part was stopped {stopped:.1f} mm above its place on the regrasp "
+                                      "table (it is not in the orientation the planner expects)")
+    get = _tool(ctx, table @ Transform.trans(float(x2) * c, float(y2) * c, float(z2) * c) @ g2)
+    a = _approach_dir(get)
+    if abs(a[2]) < 0.5:   # a side grasp: come in along the hand's axis
+        _travel(arm, get, a, BACK_OFF)
+        _go(arm, get.shift(*(BACK_OFF * v for v in a)), TRANSIT_SPEED)
+        _go(arm, get, TOUCH_SPEED * 3)
+    else:
+        _travel(arm, get)
+        stopped = _descend(arm, get)
+        if stopped > 2.0:
+            raise ModuleFailure("zmanip", f"the fingers landed on the part {stopped:.1f} mm above the regrasp "
+                                          "(the part fell over on the regrasp table)")
+    gripper.close()
+    gripper.wait()
+    _check_grip(ctx, "zmanip", "regrasp")
+    _up(arm)
+    if not gripper.holding:
+        raise ModuleFailure("zmanip", "the part slipped out of the fingers after the regrasp")
+    return None
+
+
+def _zput(ctx, loc):
+    arm, gripper, _ = _devices(ctx, "zput")
+    if not isinstance(loc, Transform):
+        raise ModuleFailure("zput", "loc is not a location")
+    if not gripper.holding:
+        raise ModuleFailure("zput", "the hand is empty")
+    tool = _tool(ctx, loc)
+    if abs(_approach_dir(tool)[2]) < 0.99:
+        raise ModuleFailure("zput", "a put-down is vertical: loc must not pitch the wrist")
+    _place(ctx, "zput", tool)
+    return None

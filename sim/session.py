@@ -1,0 +1,136 @@
+"""One simulated run, as ``somass run`` needs it: the built cell, its recorder, its score (issue 5).
+
+``somass/execution.py`` (the plan side) never imports ``sim``; the CLI hands
+it :func:`open_session`, which builds the cell for the seed and returns a
+:class:`Session`: the devices for the modules, and — for the user, never for
+a module — the score against the target, the world's events and the overview
+camera's frames.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from sim.cell import SimCell, build
+from sim.cellfile import CellError
+from sim.score import Target, TargetError, score
+
+
+class SessionError(ValueError):
+    """A cell, target or output that cannot be used; the message names it."""
+
+
+@dataclass
+class Recorder:
+    """A world actor that photographs the cell with the overview camera every ``1/fps`` simulated seconds."""
+
+    camera: Any
+    fps: float
+    frames_dir: Path | None = None
+    video_path: Path | None = None
+    count: int = 0
+    _since: float = field(default=float("inf"))
+    _writer: Any = None
+    _tmp_video: str | None = None
+
+    def step(self, dt: float) -> None:
+        self._since += dt
+        if self._since >= 1.0 / self.fps:
+            self._since = 0.0
+            self.shoot()
+
+    def shoot(self) -> None:
+        import cv2
+
+        frame = self.camera.grab(colour=True)
+        if self.frames_dir is not None:
+            cv2.imwrite(str(self.frames_dir / f"frame_{self.count:05d}.png"), frame)
+        if self.video_path is not None:
+            if self._writer is None:
+                h, w = frame.shape[:2]
+                fd, self._tmp_video = tempfile.mkstemp(suffix=".mp4", dir=str(self.video_path.parent))
+                os.close(fd)
+                self._writer = cv2.VideoWriter(self._tmp_video, cv2.VideoWriter_fourcc(*"mp4v"), self.fps, (w, h))
+                if not self._writer.isOpened():
+                    raise SessionError(f"{self.video_path}: error: OpenCV cannot write MP4 video here")
+            self._writer.write(frame)
+        self.count += 1
+
+    def close(self) -> None:
+        if self._writer is not None:
+            self._writer.release()
+            self._writer = None
+            assert self._tmp_video is not None and self.video_path is not None
+            os.replace(self._tmp_video, self.video_path)
+
+
+@dataclass
+class Session:
+    cell: SimCell
+    target: Target | None
+    recorder: Recorder | None = None
+
+    @property
+    def devices(self):
+        return self.cell.devices
+
+    def score(self) -> dict | None:
+        """The assembly against the target (truth: for the user, never for a module)."""
+        if self.target is None:
+            return None
+        return score(self.cell.world, self.target).as_dict()
+
+    def pieces(self) -> dict[str, str]:
+        return {n: p.piece for n, p in self.cell.world.parts.items()}
+
+    def events(self) -> list[dict]:
+        return [{"time_s": round(float(e.time), 4), "kind": e.kind, "part": e.part,
+                 "where": [round(float(v), 2) for v in e.where], "detail": e.detail}
+                for e in self.cell.world.events]
+
+    def close(self) -> None:
+        if self.recorder is not None:
+            if self.recorder.count == 0 or self.recorder._since > 0:
+                self.recorder.shoot()  # the final state
+            self.recorder.close()
+
+
+def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, frames: str | None,
+                 video: str | None, fps: float) -> Session:
+    """Build the cell for *seed*; the target comes from the plan's header, or *shape_cells* (which win)."""
+    try:
+        sc = build(cell, seed)
+    except CellError as exc:
+        raise SessionError(str(exc)) from None
+    target = None
+    try:
+        if shape_cells is not None:
+            target = Target.from_header({"figure": [list(c) for c in shape_cells]}, sc.locations, sc.spec.cube)
+        elif header is not None:
+            target = Target.from_header(header, sc.locations, sc.spec.cube)
+    except TargetError as exc:
+        raise SessionError(f"error: {exc}") from None
+    rec = None
+    if frames or video:
+        if sc.overview is None:
+            raise SessionError("error: --frames/--video need the overview camera (sim.rig), which this cell lacks")
+        if fps <= 0:
+            raise SessionError("error: --fps must be positive")
+        fdir = Path(frames) if frames else None
+        if fdir is not None:
+            try:
+                fdir.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise SessionError(f"{fdir}: error: cannot make the frames directory ({exc})") from None
+        vpath = Path(video) if video else None
+        if vpath is not None:
+            if vpath.suffix.lower() != ".mp4":
+                raise SessionError(f"{vpath}: error: the video must be an .mp4 file")
+            if not vpath.resolve().parent.is_dir():
+                raise SessionError(f"{vpath}: error: no such directory")
+        rec = Recorder(sc.overview, fps, fdir, vpath)
+        sc.world.add_actor(rec)
+    return Session(sc, target, rec)
