@@ -27,9 +27,10 @@ observer never steps off the frame).
 
 Start points come from a raster scan that, to ignore small noise, accepts an
 object pixel only where at least ``k`` + 1 consecutive object pixels begin
-(§8.3: the run "must be greater than k").  The scan is vectorised: a
-1×(k+1) erosion marks the runs, and objects already traced are filled into a
-mask so their other rows (and their holes) do not start a second trace.
+(§8.3: the run "must be greater than k").  The scan is vectorised (the
+row runs come from one difference of the flat buffer), and objects already
+traced are filled into a mask so their other rows, and their holes, do not
+start a second trace.
 """
 from __future__ import annotations
 
