@@ -19,17 +19,21 @@ from sim.render import Renderer
 from sim.seeds import stream
 
 
-def rate(fn, n: int, repeats: int = 5) -> float:
-    """Frames/s over the best of *repeats* runs of n/repeats frames (the machine is shared)."""
+def rate(fn, n: int, repeats: int = 5) -> tuple[float, float]:
+    """Frames/s over the best of *repeats* runs of n/repeats frames, by wall clock and by this process's CPU time.
+
+    The machine is shared: the best run is the least disturbed one, and CPU
+    time leaves out the time other processes held the cores.
+    """
     fn()
     k = max(1, n // repeats)
-    best = float("inf")
+    wall = cpu = float("inf")
     for _ in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         for _ in range(k):
             fn()
-        best = min(best, time.perf_counter() - t)
-    return k / best
+        wall, cpu = min(wall, time.perf_counter() - t), min(cpu, time.process_time() - c)
+    return k / wall, k / max(cpu, 1e-9)
 
 
 def main() -> None:
@@ -48,14 +52,15 @@ def main() -> None:
         cam = PinholeCamera(lens.pose, lens.focal * size[0] / lens.size[0], size)
         r = Renderer(size, optics.lamp, optics.camera.sensor, stream(a.seed, "bench"), a.seed)
         for colour in (False, True):
-            fps = rate(lambda: r.render(cam, solids, colour=colour, dt=0.04), a.frames)
-            print(f"{size[0]}x{size[1]} {'colour' if colour else 'grey  '}: {fps:7.0f} frames/s  (goal >= 500)")
+            wall, cpu = rate(lambda: r.render(cam, solids, colour=colour, dt=0.04), a.frames)
+            print(f"{size[0]}x{size[1]} {'colour' if colour else 'grey  '}: {wall:7.0f} frames/s wall, "
+                  f"{cpu:7.0f} by CPU time  (goal >= 500)")
         for win in [(200, 150, 200, 200), (240, 200, 40, 40)]:
-            fps = rate(lambda: r.render(cam, solids, window=win, dt=0.01), a.frames)
-            print(f"{size[0]}x{size[1]} window {win[2]}x{win[3]}: {fps:7.0f} frames/s")
+            wall, cpu = rate(lambda: r.render(cam, solids, window=win, dt=0.01), a.frames)
+            print(f"{size[0]}x{size[1]} window {win[2]}x{win[3]}: {wall:7.0f} frames/s wall, {cpu:7.0f} by CPU time")
     # through the device: the clock advances and the physics runs for each frame period
-    fps = rate(lambda: rig.camera.grab(), a.frames // 4)
-    print(f"rig.camera.grab() incl. 40 ms of world physics per frame: {fps:.0f} grabs/s")
+    wall, cpu = rate(lambda: rig.camera.grab(), a.frames // 4)
+    print(f"rig.camera.grab() incl. 40 ms of world physics per frame: {wall:.0f} grabs/s wall, {cpu:.0f} by CPU time")
 
 
 if __name__ == "__main__":
