@@ -159,11 +159,30 @@ def main(argv=None) -> int:
         print(f"{name:13s}: ours {to / 1000:.3f} ms/frame ({1e6 / to:,.0f} frames/s), OpenCV {tc / 1000:.3f} ms; "
               f"ours/OpenCV = {to / tc:.2f}; thesis speed-up ×{(THESIS['total'][0 if '256' in name else 1] * 1000) / to:,.0f} "
               f"(processing only vs the thesis's total); {n} object(s), {k} corners")
+    rendered = rendered_frame()
+    if rendered is not None:
+        o, c = ours_stages(rendered, None)["total"], opencv_stages(rendered, None)["total"]
+        to_r, tc_r = math.inf, math.inf
+        for _ in range(max(args.repeat // 4, 3)):
+            to_r = min(to_r, best(o, 1, 10))
+            tc_r = min(tc_r, best(c, 1, 10))
+        n = len(analyse(rendered).objects)
+        print(f"{'cell frame 512²':13s}: ours {to_r / 1000:.3f} ms/frame ({1e6 / to_r:,.0f} frames/s), OpenCV "
+              f"{tc_r / 1000:.3f} ms; ours/OpenCV = {to_r / tc_r:.2f}; {n} object(s) (somass render --seed 1 --grey)")
     to, tc = res["256×256", "total"]
     print()
     print(f"goal: whole pipeline at 256×256 ≤ 1 ms: {'met' if to <= 1000 else 'NOT met'} ({to / 1000:.3f} ms)")
     print(f"goal: within 1.5× of the OpenCV pipeline: {'met' if to <= 1.5 * tc else 'NOT met'} ({to / tc:.2f}×)")
     return 0
+
+
+def rendered_frame():
+    """The grey start frame of the default cell, seed 1 (what ``somass render --seed 1 --grey`` writes), or None."""
+    try:
+        from sim.snapshot import start_frame
+    except ImportError:
+        return None
+    return start_frame(None, 1, "camera", colour=False)
 
 
 def b_(t: float) -> str:
