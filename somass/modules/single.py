@@ -518,12 +518,12 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
     for _ in range(8):
         t = sv.plane_direction(servo.T, servo.tips.vector)
         dr = sv.line_angle(t, e)
-        if abs(dr) < 0.4:
+        if abs(dr) < 0.8:
             return total
         if abs(total + dr) > 50.0:
             raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
                                                            "the part is turned further than ±45° or the edge is wrong")
-        dr = max(-15.0, min(15.0, dr))
+        dr = max(-15.0, min(15.0, 0.8 * dr))     # damped: the tip centroids jitter by a pixel as the tips turn
         hand.rotate(dr)
         tips = camera_track_tips(ctx, servo.tips, servo.threshold)
         if tips is None:
@@ -535,6 +535,9 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
         servo.tips = tips
         servo.rotations += 1
         total += dr
+    t = sv.plane_direction(servo.T, servo.tips.vector)
+    if abs(sv.line_angle(t, e)) < 2.5:
+        return total
     raise ModuleFailure("hand-rotate-to-parallel", "not parallel to the edge after 8 rotations")
 
 
@@ -572,16 +575,18 @@ def find_part(ctx) -> PartView:
         tips = find_hand(ctx)
         s = tips.span / (ctx.cell.gripper.width + FINGER_THICKNESS)      # px per mm at the hand
         mid = tips.mid
-        bottom = max(tips.left.bbox[1] + tips.left.bbox[3], tips.right.bbox[1] + tips.right.bbox[3])
         x0 = int(max(0, mid[0] - 85 * s))
         x1 = int(min(W, mid[0] + 85 * s))
-        y0 = int(max(0, bottom + 4 * s))
+        y0 = int(max(0, mid[1] + 12 * s))
         y1 = int(min(Hh, mid[1] + 220 * s))
         if x1 - x0 < 8 or y1 - y0 < 8:
             why = "the view below the hand is outside the picture"
             continue
         win = (x0, y0, x1 - x0, y1 - y0)
-        g = _grey_frame(cam)
+        g = _grey_frame(cam).copy()
+        for b in (tips.left, tips.right):        # the white fingertips are not the part
+            bx, by, bw, bh = b.bbox
+            g[max(0, by - bh // 2):by + bh + bh // 2, max(0, bx - bw // 2):bx + bw + bw // 2] = 0
         sub = g[y0:y1, x0:x1]
         lo, hi = np.percentile(sub, (50, 99))
         if hi - lo < MIN_CONTRAST:

@@ -117,7 +117,7 @@ def visible_tip_offset(toward: np.ndarray, ax: np.ndarray, ay: np.ndarray, width
     c = float(toward @ ax)
     s = float(toward @ ay)
     a1 = thickness * abs(c)
-    a2 = width * abs(s)
+    a2 = 0.5 * width * abs(s)     # the turned-away side faces are lit less and partly under the threshold
     if a1 + a2 <= 0:
         return np.zeros(2)
     ox = math.copysign(width / 2.0, c) * a1 / (a1 + a2)
