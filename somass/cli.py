@@ -324,10 +324,12 @@ def _window_option(ctx, param, value):
 @click.option("--threshold", type=click.IntRange(0, 254), default=None, help="Use this threshold instead.")
 @click.option("-k", "k", type=click.IntRange(min=0), default=3, show_default=True,
               help="The start scan ignores objects not wider than k pixels (§8.3).")
+@click.option("--close", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Close the binary image with an NxN square first (not the thesis's; for grainy wood).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object: threshold and objects.")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
               help="Write the image with boundaries, corners and edges drawn.")
-def vision_cmd(image: str, window, method: str, threshold: int | None, k: int, as_json: bool,
+def vision_cmd(image: str, window, method: str, threshold: int | None, k: int, close: int, as_json: bool,
                output: str | None) -> None:
     """Run the chapter-8 visual routines on IMAGE and show what the modules would see."""
     import json
@@ -343,7 +345,7 @@ def vision_cmd(image: str, window, method: str, threshold: int | None, k: int, a
         click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
     try:
-        scene = analyse(img, window=window, threshold=threshold, method=method, k=k)
+        scene = analyse(img, window=window, threshold=threshold, method=method, k=k, close=close)
     except ValueError as exc:
         click.echo(f"{image}: error: {exc}", err=True)
         raise SystemExit(EXIT_BAD_INPUT)

@@ -111,3 +111,15 @@ def test_colour_and_16_bit_images(tmp_path):
         r = run(p, "--json")
         assert r.exit_code == 0, r.output
         assert len(json.loads(r.output)["objects"]) == 1
+
+
+def test_close_option_mends_grain_notches(tmp_path):
+    img = synth.draw(np.random.default_rng(3), [synth.square(64, 64, 60, 15)], size=(128, 128))
+    for x in range(40, 90, 6):                   # dark grain lines cutting into the part's edge
+        cv2.line(img, (x, 30), (x + 4, 50), 20, 1)
+    p = tmp_path / "grain.png"
+    cv2.imwrite(str(p), img)
+    plain = json.loads(run(p, "--json").output)["objects"][0]
+    closed = json.loads(run(p, "--json", "--close", "3").output)["objects"][0]
+    assert len(closed["corners"]) == 4
+    assert len(plain["corners"]) > 4
