@@ -132,6 +132,12 @@ def order(cells_of: dict[str, tuple[Cell, ...]], margin: float,
                     block |= 1 << j
             opts.append((block, o))
         options.append(opts)
+    if grasps is not None:
+        # Quick necessary test: some part must be able to go last, with everything else in place.
+        highest = max(top)
+        if not any(above[i] == 0 and top[i] == highest and any(block == 0 for block, _ in options[i])
+                   for i in range(n)):
+            return None
     cells_t = [tuple(cells_of[p]) for p in parts]
     stable_memo: dict[tuple[int, int], bool] = {}
 
