@@ -58,7 +58,8 @@ def with_camera(spec: CellSpec, camera: dict[str, Any]) -> CellSpec:
 
 
 def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation: float = 15.0,
-          max_xy: float = XY, alone: bool = True) -> tuple[SimCell, Placement]:
+          max_xy: float = XY, alone: bool = True, pitch: tuple[float, float] = PITCH,
+          camera: dict[str, Any] | None = None, raw: dict[str, Any] | None = None) -> tuple[SimCell, Placement]:
     """Build the cell for one accuracy trial on *part*, with the camera drawn from §4.7's ranges.
 
     The camera's eye is placed *distance* mm from the part's nominal grasp
@@ -68,14 +69,16 @@ def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation
     (the default) the part under test is the only one on the table, as in a
     test of one acquisition: the view is not cluttered by the parts lined up
     behind it (§4.8: "the part should be near the hand and not overlap with
-    other parts").
+    other parts").  *pitch* overrides the pitch range, *camera* adds fields
+    to the ``[camera]`` table (a wide lens: ``{"focal": [150, 150]}``) and
+    *raw* replaces other tables (``{"lamp": {...}}``): the failure tests of §4.7.
     """
     spec = cell if isinstance(cell, CellSpec) else load(cell)
     if part not in spec.parts:
         raise ValueError(f"the cell has no part {part!r} (it has {', '.join(sorted(spec.parts))})")
     rng = seeds.stream(seed, "reach-trial")
     d = float(rng.uniform(*DISTANCE))
-    pitch = float(rng.uniform(*PITCH))
+    pitch = float(rng.uniform(*pitch))
     yaw = float(rng.uniform(*YAW))
     gx, gy, gz, gyaw = spec.parts[part].get
     nominal = Transform.xyz_rz(gx, gy, gz, gyaw)
@@ -90,7 +93,9 @@ def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation
     if alone:
         spec = replace(spec, parts={part: spec.parts[part]})
     spec2 = with_camera(spec, {"distance": [dist, dist], "pitch": [pit, pit], "yaw": [0.0, 0.0],
-                               "heading": head, "target": [float(x) for x in aim_at]})
+                               "heading": head, "target": [float(x) for x in aim_at], **(camera or {})})
+    if raw:
+        spec2 = replace(spec2, raw={**spec2.raw, **raw})
     sc = build(spec2, seed, disturbance=(max_xy, max_rotation))
     locs = dict(sc.devices.locations)
     locs["meeting"] = meeting

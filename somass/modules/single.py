@@ -55,7 +55,7 @@ MIN_UPDATE = 2.0        #: mm: shorter moves do not update T (their image is mos
 MAX_MOVES = 10          #: hand-move-above gives up after this many moves
 MAX_TRAVEL = 75.0       #: mm: hand-move-above never goes further than this (the part is within ±30 mm, §4.8)
 MIN_TIP_AREA = 6        #: pixels: a smaller white blob is not a fingertip one can track (§4.7)
-MIN_TIP_SPAN = 24.0     #: pixels between the fingertips below which they are "too small in the image" (§4.7)
+MIN_TIP_SPAN = 40.0     #: pixels between the fingertips below which they are "too small in the image" (§4.7)
 MIN_ELEVATION = 12.0    #: degrees: a camera lower than this sees the approach plane nearly edge-on (§4.7)
 WHITE_CHROMA = 28       #: a colourless pixel's channels differ by less than this (grey levels)
 MIN_CONTRAST = 25       #: grey levels between the cloth and the part below which thresholding fails (§4.7)
@@ -577,7 +577,7 @@ def find_part(ctx) -> PartView:
         mid = tips.mid
         x0 = int(max(0, mid[0] - 85 * s))
         x1 = int(min(W, mid[0] + 85 * s))
-        y0 = int(max(0, mid[1] + 12 * s))
+        y0 = int(max(0, mid[1] - 15 * s))          # a steep view puts the part up beside the fingertips
         y1 = int(min(Hh, mid[1] + 220 * s))
         if x1 - x0 < 8 or y1 - y0 < 8:
             why = "the view below the hand is outside the picture"
@@ -602,7 +602,7 @@ def find_part(ctx) -> PartView:
                 continue
             i = int(np.argmin(o.corners[:, 1]))
             top = o.corners[i].astype(float)
-            dist = abs(top[0] - mid[0]) + 0.5 * abs(top[1] - (mid[1] + 60 * s))
+            dist = abs(top[0] - mid[0]) + 0.5 * abs(top[1] - (mid[1] + 50 * s))
             if dist < best_d:
                 best, best_d, best_i = o, dist, i
         if best is None:
@@ -630,8 +630,8 @@ def find_part(ctx) -> PartView:
     objective="Bring the hand and the camera to their meeting place and check that the camera sees the hand.",
     params=(),
     assumptions=("the meeting place is known to both robots in their own frames (§4.8)",),
-    uses=("hand-move-to", "head-move-to", "find-hand-marker"),
-    failures=("the camera cannot see the hand marker",),
+    uses=("hand-move-to", "head-move-to", "find-hand-marker", "find-hand"),
+    failures=("the camera cannot see the hand marker", "find-fingertips: the fingertips are too small in the image"),
     section="§4.8, §7.3, appendix A", family=_FAMILY, level="ground",
 )
 def meeting(ctx) -> np.ndarray:
@@ -641,9 +641,11 @@ def meeting(ctx) -> np.ndarray:
     hand.wait()
     head.wait()
     try:
-        return find_hand_marker(ctx)
+        loc = find_hand_marker(ctx)
     except ModuleFailure:
         raise ModuleFailure("meeting", "the camera cannot see the hand marker at the meeting place") from None
+    find_hand(ctx)      # and the fingertips are big enough to track (§4.7: not with a wide-angle lens)
+    return loc
 
 
 @behaviour(
