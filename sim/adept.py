@@ -152,6 +152,8 @@ class AdeptArm:
         self._check_z = math.inf
         self._from, self._to = self._b.copy(), target.astype(float)
         self._dur, self._t = dur, 0.0
+        # What the world may expect of the pushers' speed (for its coarse steps).
+        self.world.speed_hint = (lin + math.radians(abs(d[3]) + abs(d[4])) * 150.0) / dur if dur > 0 else 0.0
         self._rep_from = self._rep
         self._rep_to = self.rng.normal(0.0, self.errors.repeat_sd, size=3)
         if dur == 0.0:
@@ -160,6 +162,8 @@ class AdeptArm:
             self._apply()
 
     def step(self, dt: float) -> None:
+        if self._t >= self._dur:
+            self.world.speed_hint = 0.0
         if self._t < self._dur:
             self._t = min(self._dur, self._t + dt)
             f = self._t / self._dur
@@ -231,7 +235,6 @@ class SweepEdge:
 
     def lower(self) -> None:
         self.world.edge_down = True
-        self.world._active = True
 
     def lift(self) -> None:
         self.world.edge_down = False

@@ -15,9 +15,9 @@ A part is **in place** when
 * the cells it occupies (each cube's centre rounded to the grid) are its
   target cells (or, with only a figure, lie in the figure);
 * every cube centre is within ``POSITION_TOL`` of its cell centre — a
-  quarter cube, 7.5 mm: more than the padding gaps (up to ``2·gap`` = 4 mm
-  per axis in plan56) plus the parts' tolerance, less than half a cube, so a
-  part counted in place can never be in the wrong cell;
+  third of a cube, 10 mm: more than the padding gaps the planner leaves (up
+  to ``3·gap`` = 6 mm along an axis in the chair) plus the parts' tolerance,
+  less than half a cube, so a part counted in place is never in the wrong cell;
 * its yaw is within ``YAW_TOL`` (5°) of the grid's axes;
 * it is at rest and supported: resting on what is below it, not toppled,
   not in the hand.
@@ -36,7 +36,7 @@ from sim.support import settle
 from sim.world import World
 from somass.lang.values import Transform
 
-POSITION_TOL = 7.5  #: mm (a quarter of the 30 mm cube)
+POSITION_TOL = 10.0  #: mm (a third of the 30 mm cube)
 YAW_TOL = 5.0       #: degrees
 
 Cell3 = tuple[int, int, int]

@@ -46,6 +46,8 @@ MAX_LEVELS = 31
 REST_SPEED = 0.05
 #: Penetration (mm) at which the closing jaw is squeezing a part and stalls.
 SQUEEZE = 0.3
+#: A pusher closer than this (mm) to a part's bounding circle is stepped with the physics.
+CONTACT_MARGIN = 3.0
 
 
 class Actor(Protocol):
@@ -71,6 +73,8 @@ class _Pusher:
     lo: float = 0.0
     hi: float = 0.0
     active: bool = False
+    speed: float = 0.0        #: mm/s it moved at in the last step
+    gap: float = math.inf     #: mm to the nearest part sharing its level
 
 
 def _box(w: float, h: float, cx: float = 0.0, cy: float = 0.0) -> list[tuple[float, float]]:
@@ -86,11 +90,11 @@ def _overlaps(a: np.ndarray, b: np.ndarray) -> bool:
 
 def levels_mask(lo: float, hi: float, level: float) -> int:
     """The contact levels a body spanning heights [lo, hi] touches (2 mm overlap needed)."""
-    m = 0
-    for k in range(MAX_LEVELS):
-        if lo < level * (k + 1) - 2.0 and hi > level * k + 2.0:
-            m |= 1 << k
-    return m
+    first = max(0, math.floor((lo + 2.0) / level - 1.0) + 1)
+    last = min(MAX_LEVELS - 1, math.ceil((hi - 2.0) / level) - 1)
+    if last < first:
+        return 0
+    return ((1 << (last + 1)) - 1) ^ ((1 << first) - 1)
 
 
 @dataclass
@@ -115,7 +119,9 @@ class World:
         self._bodies: dict[str, pymunk.Body] = {}
         self._pcache: dict[str, tuple[float, int]] = {}   # per part in the space: reach (mm), level mask
         self._fcache: dict = {}
-        self._active = True
+        self._awake: set[str] = set()   # parts that may move this step
+        self._close: list[str] = []
+        self.speed_hint = 0.0           # mm/s the hand may move at (the arm sets it)
         self._was_moving = False
         # The hand's true pose and jaw.
         self.hand_pose: Transform = Transform.xyz_rz(0.0, 300.0, 300.0, 0.0)
@@ -139,7 +145,7 @@ class World:
             p.density = ph.density
         for name in sorted(self.parts, key=lambda n: self.parts[n].bottom):
             self._drop(self.parts[name], cause="placed")
-        self._update_pushers(0.0, teleport=True)
+        self._update_pushers(0.0)
 
     # --- construction -----------------------------------------------------
     def _make_pusher(self, verts, mu: float) -> _Pusher:
@@ -193,6 +199,7 @@ class World:
         joints.append(gear)
         self.space.add(*joints)
         self._bodies[p.name] = body
+        self._awake.add(p.name)
 
     def _remove_body(self, name: str) -> None:
         body = self._bodies.pop(name, None)
@@ -219,7 +226,7 @@ class World:
         while self._t + 0.5 * h <= self._req:
             n = 1
             left = int(round((self._req - self._t) / h))
-            if not self._active and left > 1 and not self._contact_possible():
+            if left > 1 and not self._awake and not self._contact_possible(self.physics.coarse * h):
                 n = min(self.physics.coarse, left)
             self._step(n * h)
 
@@ -227,8 +234,8 @@ class World:
         for a in self.actors:
             a.step(dt)
         self._jaw_step(dt)
-        touching = self._update_pushers(dt, teleport=False)
-        if self._active or touching:
+        touching = self._update_pushers(dt)
+        if self._awake or touching:
             self.space.step(dt)
             self._sync_parts()
             self._check_pinch()
@@ -236,7 +243,6 @@ class World:
             if self._was_moving and not moving:
                 self._after_motion()
             self._was_moving = moving
-            self._active = moving or touching
         self._t += dt
 
     # --- pushers --------------------------------------------------------------
@@ -287,12 +293,11 @@ class World:
         tx, ty, tz = m[0, 3], m[1, 3], m[2, 3]
         return [(tx + cy * u - sy * v, ty + sy * u + cy * v, tz + lo, tz + hi, w, t) for (u, v, lo, hi, w, t) in cached]
 
-    def _update_pushers(self, dt: float, teleport: bool) -> bool:
-        """Move the kinematic pushers to where the hand now is; True if one may touch a part."""
+    def _pusher_targets(self) -> list[tuple[_Pusher, float, float, float, float, float, bool]]:
+        """Where the hand puts each pusher now: (pusher, x, y, angle, lo, hi, in use)."""
         ph = self.physics
         yaw = math.radians(self.hand_pose.yaw)
-        touching = False
-        margin = 10.0 + 1000.0 * max(dt, ph.step * ph.coarse)
+        out = []
         for pusher, (x, y, lo, hi, w, t) in zip(self._fingers, self._finger_geometry()):
             if abs(w - pusher.dims[0]) > 1e-6 or abs(t - pusher.dims[1]) > 1e-6:
                 old = pusher.shape.filter
@@ -302,50 +307,76 @@ class World:
                 pusher.shape.filter = old
                 pusher.dims = (w, t)
                 self.space.add(pusher.shape)
-            self._drive(pusher, x, y, yaw, lo, hi, True, dt, teleport, margin + max(w, t))
-            touching |= pusher.active
+            out.append((pusher, x, y, yaw, lo, hi, True))
         if self._edge is not None:
             eg = self.edge_geometry
             x, y, z = self.hand_pose.position
             lo = max(eg.clearance, z - eg.stroke + eg.clearance) if self.edge_down else z + eg.lifted
-            self._drive(self._edge, x, y, yaw, lo, lo + eg.height, self.edge_down, dt, teleport,
-                        margin + eg.length / 2)
-            touching |= self._edge.active
+            out.append((self._edge, x, y, yaw, lo, lo + eg.height, self.edge_down))
+        return out
+
+    def _update_pushers(self, dt: float) -> bool:
+        """Move the kinematic pushers to where the hand now is; True if one may touch a part this step.
+
+        A pusher is driven by velocity (so pymunk sees it move) only while it
+        is within reach of a part that shares its level; elsewhere it is
+        simply put where the hand has it.
+        """
+        touching = False
+        for pusher, x, y, ang, lo, hi, on in self._pusher_targets():
+            touching |= self._drive(pusher, x, y, ang, lo, hi, on, dt)
         return touching
 
-    def _drive(self, p: _Pusher, x: float, y: float, ang: float, lo: float, hi: float, on: bool,
-               dt: float, teleport: bool, margin: float) -> None:
+    def _drive(self, p: _Pusher, x: float, y: float, ang: float, lo: float, hi: float, on: bool, dt: float) -> bool:
         mask = levels_mask(lo, hi, self.physics.level) if on else 0
         p.lo, p.hi = lo, hi
         if p.shape.filter.mask != mask:
             p.shape.filter = pymunk.ShapeFilter(categories=mask, mask=mask)
-        p.active = bool(mask) and self._near_parts(x, y, mask, margin)
         b = p.body
-        if teleport or dt <= 0 or not p.active:
+        pos = b.position
+        da = (ang - b.angle + math.pi) % (2 * math.pi) - math.pi
+        if dt > 0:
+            p.speed = (math.hypot(x - pos.x, y - pos.y) + abs(da) * max(p.dims) / 2) / dt
+        p.gap = self._gap(x, y, ang, p.dims, mask) if mask else math.inf
+        p.active = dt > 0 and p.gap < CONTACT_MARGIN + p.speed * dt
+        if p.active:
+            self._awake.update(self._close)
+            b.velocity = ((x - pos.x) / dt, (y - pos.y) / dt)
+            b.angular_velocity = da / dt
+        else:
             b.position = (x, y)
             b.angle = ang
             b.velocity = (0.0, 0.0)
             b.angular_velocity = 0.0
-        else:
-            pos = b.position
-            b.velocity = ((x - pos.x) / dt, (y - pos.y) / dt)
-            da = (ang - b.angle + math.pi) % (2 * math.pi) - math.pi
-            b.angular_velocity = da / dt
+        return p.active
 
-    def _near_parts(self, x: float, y: float, mask: int, margin: float) -> bool:
+    def _gap(self, x: float, y: float, ang: float, dims: tuple[float, float], mask: int) -> float:
+        """Distance (mm) from a pusher's rectangle to the nearest part sharing its level (bounding circles)."""
+        c, s = math.cos(ang), math.sin(ang)
+        hw, ht = dims[0] / 2, dims[1] / 2
+        best = math.inf
+        close = []
         for name, (radius, levels) in self._pcache.items():
             if not levels & mask:
                 continue
-            pos = self._bodies[name].position
-            r = radius + margin
-            if abs(pos.x - x) < r and abs(pos.y - y) < r:
+            p = self.parts[name]
+            dx, dy = p.x - x, p.y - y
+            lx, ly = c * dx + s * dy, -s * dx + c * dy
+            g = math.hypot(max(abs(lx) - hw, 0.0), max(abs(ly) - ht, 0.0)) - radius
+            if g < CONTACT_MARGIN + 20.0:
+                close.append(name)
+            best = min(best, g)
+        self._close = close
+        return best
+
+    def _contact_possible(self, horizon: float) -> bool:
+        """Could a pusher reach a part within *horizon* seconds, at the speed it may move?"""
+        v = self.speed_hint + (2.0 * self.hand_geometry.finger_speed if self.jaw_moving else 0.0)
+        for pusher, x, y, ang, lo, hi, on in self._pusher_targets():
+            mask = levels_mask(lo, hi, self.physics.level) if on else 0
+            if mask and self._gap(x, y, ang, pusher.dims, mask) < CONTACT_MARGIN + 20.0 + max(v, pusher.speed) * horizon:
                 return True
         return False
-
-    def _contact_possible(self) -> bool:
-        """Is a pusher near a part that shares its level?  (Its margin covers a coarse step at 1 m/s.)"""
-        pushers = list(self._fingers) + ([self._edge] if self._edge is not None else [])
-        return any(p.active for p in pushers)
 
     # --- the jaw --------------------------------------------------------------
     def set_jaw(self, target: float) -> None:
@@ -358,7 +389,6 @@ class World:
         elif target < self.jaw_width - 1e-9 and self.held is None:
             self.jaw_stalled = False
         self.jaw_target = target
-        self._active = True
 
     @property
     def jaw_moving(self) -> bool:
@@ -463,7 +493,6 @@ class World:
         self.events.append(Event(self.now, "release", name, tuple(pose.position),
                                  f"tilt {tilt:.1f} deg" if tilt > 1.0 else ""))
         self._drop(p, cause="released")
-        self._active = True
 
     def _drop(self, p: Part, cause: str) -> None:
         self._remove_body(p.name)
@@ -532,21 +561,53 @@ class World:
 
     # --- mirror physics into the parts ----------------------------------------
     def _sync_parts(self) -> None:
-        for name, body in self._bodies.items():
+        for name in self._awake:
+            body = self._bodies.get(name)
+            if body is None:
+                continue
             p = self.parts[name]
-            p.x, p.y = float(body.position.x), float(body.position.y)
+            pos = body.position
+            p.x, p.y = float(pos.x), float(pos.y)
             p.yaw = (math.degrees(body.angle) + 180.0) % 360.0 - 180.0
 
     def _parts_moving(self) -> bool:
-        moving = False
-        for body in self._bodies.values():
+        """Which awake parts still move; a part at rest is stopped dead and falls asleep.
+
+        A moving part wakes the parts whose bounding circles it is near, so a
+        push passes on through touching parts.
+        """
+        moving = []
+        for name in list(self._awake):
+            body = self._bodies.get(name)
+            if body is None:
+                self._awake.discard(name)
+                continue
             v = body.velocity
             if math.hypot(v.x, v.y) > REST_SPEED or abs(body.angular_velocity) > 1e-3:
-                moving = True
+                moving.append(name)
             else:
                 body.velocity = (0.0, 0.0)
                 body.angular_velocity = 0.0
-        return moving
+                self._awake.discard(name)
+        for name in moving:
+            self._awake.add(name)
+            r1 = self._pcache[name][0]
+            p1 = self._bodies[name].position
+            for other, (r2, _) in self._pcache.items():
+                if other not in self._awake:
+                    p2 = self._bodies[other].position
+                    if math.hypot(p1.x - p2.x, p1.y - p2.y) < r1 + r2 + CONTACT_MARGIN:
+                        self._awake.add(other)
+        # Anything a pusher is pressing on stays awake while it presses.
+        for pusher in list(self._fingers) + ([self._edge] if self._edge is not None else []):
+            if pusher.active:
+                self._awake.update(self._close_to(pusher))
+        return bool(moving)
+
+    def _close_to(self, pusher: _Pusher) -> list[str]:
+        b = pusher.body
+        self._gap(b.position.x, b.position.y, b.angle, pusher.dims, pusher.shape.filter.mask)
+        return self._close
 
     def at_rest(self, name: str) -> bool:
         body = self._bodies.get(name)

@@ -179,7 +179,8 @@ APPROACH = 20.0        #: mm above the goal where the slow descent starts
 SWEEP_CLEAR = 15.0     #: mm the tool point is kept above the part's top while sweeping
 SWEEP_START = 60.0     #: mm beyond the nominal face where a sweep starts (covers ±30 mm)
 SETTLE = 6.0           #: mm, the end of a sweep, done slowly
-SETTLE_SPEED = 10.0    #: mm/s
+SETTLE_SPEED = 30.0    #: mm/s (a part pushed at this speed slides on 0.1 mm)
+SWEEP_START_AGAIN = 12.0  #: mm, where the sweeps of the second round start
 ROUNDS = 2             #: the four sweeps are made twice: the first squares the part up, the second places it
 OVERSHOOT = 0.0        #: mm the first sweep of a pass goes past its face (see _zpatget)
 BACK_OFF = 60.0        #: mm the hand withdraws along its own axis after a release on the regrasp table
@@ -308,14 +309,16 @@ def _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
     z = gz + SWEEP_CLEAR
     thick = getattr(edge, "thickness", 10.0)
     for k, (e, (lo, hi)) in enumerate(((e1, ranges[0]), (e2, ranges[1])) * ROUNDS):
-        k %= 2
+        k, rnd = k % 2, k // 2
         d, n, axis = _axes(loc, e)
         olo, ohi = ranges[1 - k]
         m = loc.matrix[:2, 1 - axis]
         mid = (olo + ohi) / 2.0
         # The hand's y axis carries the edge; turn it along d.
         yaw = math.degrees(math.atan2(d[1], d[0])) - 90.0
-        start_off = SWEEP_START + 0.35 * (ohi - olo)
+        # The first round starts beyond the disturbance; the second, with the part
+        # already close to its place, starts just clear of it.
+        start_off = SWEEP_START + 0.35 * (ohi - olo) if rnd == 0 else SWEEP_START_AGAIN
         for face, side in ((lo, -1.0), (hi, 1.0)):
             stop = face + side * thick / 2.0
             begin = stop + side * start_off
