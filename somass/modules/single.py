@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from somass.lang.values import Transform
+from somass.modules import single_motion as _mo
 from somass.modules import single_servo as sv
 from somass.registry import ModuleFailure, behaviour, param
 from somass.vision.blobs import Blob, find_blobs
@@ -185,6 +186,48 @@ def _size(camera) -> tuple[int, int]:
     return int(w), int(h)
 
 
+# --- robot motion ground modules (figure 7-4) -------------------------------------------
+_MOTION = "§7.7, figure 7-4"
+
+
+@behaviour("hand-move-to", objective="Start a straight-line motion of the hand to a location.",
+           params=(param("loc", "value", doc="Transform, base frame"),), assumptions=("the location is reachable",),
+           failures=("the arm refuses the location",), section=_MOTION, family=_FAMILY, level="ground")
+def hand_move_to(ctx, loc):
+    _mo.hand_move_to(ctx, loc)
+
+
+@behaviour("hand-move", objective="Start a relative translation of the hand (mm, base frame).",
+           params=(param("dx", "value"), param("dy", "value"), param("dz", "value")),
+           failures=("the arm refuses the location",), section=_MOTION, family=_FAMILY, level="ground")
+def hand_move(ctx, dx, dy, dz):
+    _mo.hand_move(ctx, dx, dy, dz)
+
+
+@behaviour("hand-rotate", objective="Start a relative rotation of the hand about the vertical (degrees).",
+           params=(param("angle", "value"),), section=_MOTION, family=_FAMILY, level="ground")
+def hand_rotate(ctx, angle):
+    _mo.hand_rotate(ctx, angle)
+
+
+@behaviour("hand-stop", objective="Stop the hand where it is.", section=_MOTION, family=_FAMILY, level="ground")
+def hand_stop(ctx):
+    _mo.hand_stop(ctx)
+
+
+@behaviour("head-move-to", objective="Start a motion of the camera head to one of its own named locations.",
+           params=(param("name", "value", doc="the head's location name, e.g. home"),),
+           failures=("the head has no such location",), section=_MOTION, family=_FAMILY, level="ground")
+def head_move_to(ctx, name):
+    _mo.head_move_to(ctx, name)
+
+
+@behaviour("head-rotate", objective="Pan and tilt the camera head and wait until it is still.",
+           params=(param("pan", "value"), param("tilt", "value")), section=_MOTION, family=_FAMILY, level="ground")
+def head_rotate(ctx, pan, tilt):
+    _mo.head_rotate(ctx, pan, tilt)
+
+
 # --- visual ground modules that drive the camera -------------------------------------
 @behaviour(
     "find-hand-marker",
@@ -311,7 +354,7 @@ def camera_track_tips(ctx, p: Tips, threshold: int) -> Tips | None:
 # --- the camera head ---------------------------------------------------------------
 def _rotate_towards(head, error: np.ndarray, gain: float = 0.8) -> None:
     """Pan and tilt to move what is at *error* (pixels from the reference) to the reference (figure 7-1)."""
-    head.rotate(gain * float(error[0]) / PX_PER_DEG, gain * float(error[1]) / PX_PER_DEG)
+    head.rotate(gain * float(error[0]) / PX_PER_DEG, gain * float(error[1]) / PX_PER_DEG)   # head-rotate
     head.wait()
 
 
