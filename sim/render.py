@@ -61,6 +61,7 @@ _FACES = np.array([[0, 2, 6, 4], [1, 5, 7, 3], [0, 4, 5, 1], [2, 3, 7, 6], [0, 1
 _FACE_AXIS = np.array([0, 0, 1, 1, 2, 2])
 _FACE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
 _SHIFT = 4                    # fixed-point bits for sub-pixel polygon vertices
+_CONTACT = 1.0                # mm: a face this close against another box is hidden by it
 _ONE = float(1 << _SHIFT)
 _MATERIAL_INDEX = {m: i for i, m in enumerate(ALBEDO)}
 _WOOD = _MATERIAL_INDEX["wood"]
@@ -181,6 +182,7 @@ class Renderer:
         #: the automatic gain's state (None until the first frame)
         self.gain: float | None = None
         self.frames = 0
+        self.faces_drawn = 0   #: faces filled in the last frame (a diagnostic)
 
     # --- caches -------------------------------------------------------------
     def _tone(self, owner: str) -> float:
@@ -357,19 +359,21 @@ class Renderer:
         vi, vf = np.nonzero(facing)
         if len(vi) == 0:
             return None
-        # drop faces shared by two equal boxes of the same owner (inside a part): a face is
-        # inside when a twin box's centre sits where the box would continue through it
-        ids: dict[str, int] = {}
-        own = np.array([ids.setdefault(s.owner, len(ids)) for s in solids])
-        if len(ids) < n:
-            beyond = fc[vi, vf] + normals[vi, vf] * half[vi, _FACE_AXIS[vf]][:, None]          # m,3
-            d2 = (beyond ** 2).sum(1)[:, None] + (ctr ** 2).sum(1)[None, :] - 2.0 * beyond @ ctr.T   # m,n
-            near = d2 < 0.25
-            if near.any():
-                r, c = np.nonzero(near)
-                twin = (own[vi[r]] == own[c]) & (np.abs(half[vi[r]] - half[c]).max(axis=1) < 0.5)
+        # drop faces pressed against another box (inside a part, a fingertip under its finger, a part
+        # on the table): every corner, pushed 1 mm out along the normal, lies inside that other box
+        vfc = fc[vi, vf]
+        reach = np.linalg.norm(half, axis=1)
+        d2 = (vfc ** 2).sum(1)[:, None] + (ctr ** 2).sum(1)[None, :] - 2.0 * vfc @ ctr.T                 # m,n
+        near = d2 < (reach[vi][:, None] + reach[None, :]) ** 2
+        near[np.arange(len(vi)), vi] = False
+        r, c = np.nonzero(near)
+        if len(r):
+            pushed = corners[vi[r][:, None], _FACES[vf[r]]] + normals[vi[r], vf[r]][:, None, :] * _CONTACT   # p,4,3
+            local = np.matmul(pushed - ctr[c][:, None, :], rot[c])                                        # p,4,3
+            pressed = (np.abs(local) <= half[c][:, None, :] + _CONTACT / 2).all(axis=(1, 2))
+            if pressed.any():
                 keep = np.ones(len(vi), bool)
-                keep[r[twin]] = False
+                keep[r[pressed]] = False
                 vi, vf = vi[keep], vf[keep]
         d = fc[vi, vf] - cpos
         order = np.argsort(-np.einsum("ik,ik->i", d, d), kind="stable")
@@ -379,6 +383,7 @@ class Renderer:
         vi, vf, polys = vi[seen], vf[seen], np.rint(polys[seen] * _ONE).astype(np.int32)
         if len(vi) == 0:
             return None
+        self.faces_drawn = len(vi)
         light = lamp.light(fc[vi, vf], normals[vi, vf]) * gain * self._vignette_at(polys, x0, y0)
         mat = np.array([_MATERIAL_INDEX[s.material] for s in solids])
         is_wood = mat == _WOOD

@@ -211,3 +211,27 @@ def test_placements_are_drawn_inside_the_cells_ranges(seed):
     true = rig.head.truth
     d = np.linalg.norm(np.asarray(true.position) - np.asarray(p.target))
     assert abs(d - p.distance) < 12.0                           # the RTX's own error on top
+
+
+@pytest.mark.parametrize("apart, faces", [(0.0, 5), (0.5, 5), (3.0, 6)])
+def test_faces_pressed_against_another_box_are_not_drawn(apart, faces):
+    """Two cubes of a part, one on the other: the lower top face is inside the part (within 1 mm)."""
+    low = Solid(Transform.xyz_rz(0.0, 0.0, 15.0), (30.0, 30.0, 30.0), "wood", "b1")
+    high = Solid(Transform.xyz_rz(0.0, 0.0, 45.0 + apart), (30.0, 30.0, 30.0), "wood", "b1")
+    cam = PinholeCamera(aimed((0.0, 0.0, 30.0), 400.0, 30.0, 40.0), 900.0, (256, 256))
+    r = renderer(size=(256, 256))
+    r.render(cam, [low, high])
+    assert r.faces_drawn == faces          # 3 + 3 visible, less the lower cube's top when it is covered
+
+
+def test_a_face_pressed_against_another_box_is_hidden():
+    """The fingertip's top face lies under its finger: it must not show over the finger (§4.6: tips are tracked)."""
+    tip = Solid(Transform.xyz_rz(0.0, 0.0, 8.0), (20.0, 8.0, 16.0), "fingertip", "finger")
+    finger = Solid(Transform.xyz_rz(0.0, 0.0, 43.0), (20.0, 8.0, 54.0), "finger", "finger")
+    cam = PinholeCamera(aimed((0.0, 0.0, 20.0), 250.0, 20.0, 40.0), 900.0, (256, 256))
+    img = renderer(size=(256, 256), sensor=replace(Sensor(), noise=0.0, grain=0.0)).render(cam, [tip, finger])
+    for y in (-3.0, 0.0, 3.0):
+        u, v = np.rint(cam.project([(-10.0, y, 17.5)])[0]).astype(int)    # on the finger, just above the tip
+        assert img[v, u] < 60
+    u, v = np.rint(cam.project([(-10.0, 0.0, 8.0)])[0]).astype(int)       # on the tip
+    assert img[v, u] > 120
