@@ -58,11 +58,16 @@ class Rig:
     placement: Placement
 
     def bodies(self) -> list[Solid]:
-        """The camera robots' heads as solids (what the observer sees of them)."""
-        cam = Solid(self.head.truth.pose() @ Transform.trans(0, 0, -50), (50, 50, 110), "robot", "rtx")
-        st = Solid(self.stereo.truth.pose() @ Transform.trans(0, 0, -30),
-                   (self.stereo.geometry.baseline + 50, 50, 60), "robot", "stereo")
-        return [cam, st]
+        """The camera robots' heads as solids (what the observer sees of them).
+
+        The stereo head appears once it is used (moved, or one of its cameras
+        grabbed): a chapter-4 cell has the RTX only.
+        """
+        out = [Solid(self.head.truth.pose() @ Transform.trans(0, 0, -50), (50, 50, 110), "robot", "rtx")]
+        if self.stereo.motions or self.left.grabs or self.right.grabs:
+            out.append(Solid(self.stereo.truth.pose() @ Transform.trans(0, 0, -30),
+                             (self.stereo.geometry.baseline + 50, 50, 60), "robot", "stereo"))
+        return out
 
 
 def _cell_mapping(spec: Any) -> Mapping[str, Any]:
