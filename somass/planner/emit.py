@@ -41,12 +41,19 @@ def target_record(plan: Plan) -> dict:
         "gap": plan.cell.gap,
         "origin": "centre",
         "extent": [nx, ny, nz],
-        "offset": [-(nx - 1) / 2, -(ny - 1) / 2, 0],
+        "offset": list(grid_offset(plan)),
         "cells": {s.part: [list(c) for c in sorted(s.cells)] for s in sorted(plan.steps, key=lambda s: s.part)},
         "pads": {s.part: list(s.pad) for s in sorted(plan.steps, key=lambda s: s.part)},
         "order": [s.part for s in plan.steps],
         "pieces": {s.part: s.piece for s in sorted(plan.steps, key=lambda s: s.part)},
     }
+
+
+def grid_offset(plan: Plan) -> tuple[int, int, int]:
+    """Cell (i, j, k) sits at (i + ox, j + oy, k) cubes from ``centre``: the footprint's middle cell
+    (rounded down for an even width) over ``centre``, so every cube is on the cube grid around it."""
+    nx, ny, _ = plan.shape.extent
+    return (-((nx - 1) // 2), -((ny - 1) // 2), 0)
 
 
 def _pick_location(part: str, grasped, yaw: int) -> str:
@@ -61,8 +68,7 @@ def emit(plan: Plan, acquire: str = "zpatget", source: str | None = None) -> str
     if acquire not in ("zpatget", "reach"):
         raise ValueError(f"--acquire is zpatget or reach, not {acquire!r}")
     shape, cell = plan.shape, plan.cell
-    nx, ny, _ = shape.extent
-    ox, oy = -(nx - 1) / 2, -(ny - 1) / 2
+    ox, oy, _ = grid_offset(plan)
     L = [
         f"; This is the somass planner's plan of the {shape.name} assembly using the soma4 part set.",
         f"; Figure {source or shape.source}, unique cover {plan.solution}"
