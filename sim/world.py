@@ -32,6 +32,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Protocol
 
+import cv2
 import numpy as np
 import pymunk
 
@@ -545,7 +546,9 @@ class World:
             lo = float(corners[:, 2].min())
             best = min(best, lo)  # the table
             fp = corners[:, :2]
-            hull = fp[np.argsort(np.arctan2(fp[:, 1] - fp[:, 1].mean(), fp[:, 0] - fp[:, 0].mean()))]
+            # the 8 corners project onto 4 distinct points; a polygon with repeated vertices is degenerate
+            # for cv2.intersectConvexConvex (it then finds no overlap), so take their convex hull
+            hull = cv2.convexHull(fp.astype(np.float32)).reshape(-1, 2)
             for o in others:
                 cs = o.cube_centres()
                 for i in range(len(o.cells)):
