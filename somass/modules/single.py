@@ -46,12 +46,18 @@ NEAR = 10.0             #: mm above the part's top where the hand ends (the "nea
 SPEED = 10.0            #: mm/s, the speed of reach's motions (§4.8)
 FINGER_THICKNESS = 8.0  #: mm: the fingertip centres are the jaw opening plus this apart
 TIP_WIDTH = 20.0        #: mm: the white fingertips' width along the hand's x axis
+TIP_LENGTH = 16.0       #: mm: the white fingertips' height; the tool point is at their middle
+PROBE_CLEAR = 3.0       #: mm the fingertips start above the part's top when feeling for it
+PROBE_DEPTH = 12.0      #: mm below the top the fingers may go looking for it
+PROBE_STEP = 4.0        #: mm per step towards the camera when the top face is not under the fingers
+TOUCH_TOL = 5.0         #: mm: a touch this close to the top's height is the top
+MAX_STEP_IN = 72.0      #: mm: the furthest hand-move-down-close steps towards the camera
 MARKER = "green"        #: the colour of the hand marker (§4.5)
 FOLLOW_DT = 0.4         #: s between the two pictures head-follow differences (the thesis's ~2 Hz full frames, §8.7)
 TRACK_DT = 0.08         #: s per fingertip-tracking cycle (12.5 Hz for small windows, §6.9)
 PX_PER_DEG = 16.0       #: the head's empirical gain: image pixels per degree of pan or tilt (§7.3)
 MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remaining move is smaller
-PX_TOL = 0.5            #: pixels: ... or when the image error is below the centroids' noise
+PX_TOL = 0.7            #: pixels: ... or when the image error is below the centroids' noise
 MIN_UPDATE = 2.0        #: mm: shorter moves do not update T (their image is mostly centroid noise)
 MAX_MOVES = 10          #: hand-move-above gives up after this many moves
 MAX_TRAVEL = 75.0       #: mm: hand-move-above never goes further than this (the part is within ±30 mm, §4.8)
@@ -518,6 +524,8 @@ def hand_move_above(ctx, dest, servo: Servo) -> int:
         if err < MOVE_TOL or float(np.linalg.norm(v)) < PX_TOL:
             break
         if moves == MAX_MOVES:
+            if err < 2.0 * MOVE_TOL + 0.5:        # at the centroids' noise floor: as good as it gets
+                break
             raise ModuleFailure("hand-move-above", f"did not converge in {MAX_MOVES} moves "
                                                    f"(still {float(np.linalg.norm(v)):.1f} px from the goal)")
         n = float(np.linalg.norm(m))
@@ -710,13 +718,70 @@ def head_follow_hand_to(ctx, p: Transform) -> None:
     head_look_down(ctx)
 
 
+def _touch(ctx, top: float) -> float:
+    """Lower the closed fingers from just above *top* until they meet something; the tool point's height then."""
+    hand = ctx.cell.hand
+    hand.move(0.0, 0.0, -(hand.here().position[2] - (top + TIP_LENGTH / 2.0 - PROBE_DEPTH)))
+    hand.wait()
+    return float(hand.here().position[2])
+
+
+@behaviour(
+    "hand-move-down-close",
+    objective="Feel for the part's top with the closed fingers (the z axis is force limited): confirm that the "
+              "hand is over the grasped cube's top face, or step towards the camera until it is.",
+    params=(param("top", "value", doc="the height of the part's top face (mm), from the plan's location"),
+            param("inward", "value", doc="unit approach-plane direction towards the camera (base frame)")),
+    assumptions=("the hand is empty, a few mm above the top edge the camera chose",
+                 "the topmost cube is the grasped one (SOMASS presents parts so, §4.6)"),
+    uses=("hand-move", "close-fingers"),
+    failures=("touched something well above the part's top", "no top face within reach towards the camera"),
+    section="§4.4.1 (hand-move-down-close), beyond the thesis: figure 4-15's hidden edge", family=_FAMILY,
+    level="ground",
+    returns="mm the hand had to step towards the camera to find the top face (0 when the camera's edge was right)",
+)
+def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> float:
+    """Why: a cube lying *behind* the handle can rise above its far edge in the picture (a steep view of
+    the ell); its edge then looks like the top edge, and no silhouette can tell the two apart.  The hand
+    can: its z axis stops on whatever the closed fingers meet (DESIGN §5)."""
+    hand, gripper, _, _ = _devices(ctx, "hand-move-down-close")
+    hand.wait()
+    gripper.close()
+    gripper.wait()
+    start = hand.here()
+    above = top + TIP_LENGTH / 2.0 + PROBE_CLEAR
+    hand.move(0.0, 0.0, above - start.position[2])
+    hand.wait()
+    stepped = 0.0
+    try:
+        while True:
+            z = _touch(ctx, top)
+            if z > top + TIP_LENGTH / 2.0 + TOUCH_TOL:
+                raise ModuleFailure("hand-move-down-close", f"touched something {z - top - TIP_LENGTH / 2.0:.0f} mm "
+                                                            "above the part's top")
+            if z > top + TIP_LENGTH / 2.0 - TOUCH_TOL:
+                return stepped
+            if stepped >= MAX_STEP_IN:
+                raise ModuleFailure("hand-move-down-close", f"no top face within {MAX_STEP_IN:.0f} mm towards the camera")
+            hand.move(0.0, 0.0, above - z)
+            hand.wait()
+            hand.move(float(inward[0]) * PROBE_STEP, float(inward[1]) * PROBE_STEP, 0.0)
+            hand.wait()
+            stepped += PROBE_STEP
+    finally:
+        hand.move(0.0, 0.0, above - hand.here().position[2])
+        hand.wait()
+        gripper.open()
+        gripper.wait()
+
+
 @behaviour(
     "hand-approach",
     objective="Move the hand close to the part's top edge: down h, servo to the approach point, rotate parallel "
               "to the edge, down near the part, servo to the near point.",
     params=(param("edge", "value", doc="PartView from find-part"),),
     assumptions=("the hand is 2h above the part's top", "the camera does not move", "the part's height is known"),
-    uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel"),
+    uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel", "hand-move-down-close"),
     failures=("the camera is near the horizontal", "hand-move-above did not converge"),
     section="§4.4.1, §7.3, figure 4-10, appendix A", family=_FAMILY, level="ground",
     returns="ReachResult: the hand's final x, y, yaw and the grasped cube's centre",
@@ -724,6 +789,7 @@ def head_follow_hand_to(ctx, p: Transform) -> None:
 def hand_approach(ctx, view: PartView) -> ReachResult:
     hand, gripper, _, cam = _devices(ctx, "hand-approach")
     servo = Servo(view.tips)
+    top = float(hand.here().position[2]) - 2 * H           # head-follow-hand-to left the hand 2h above the top
     _settle_tips(ctx, servo)
     # down half the height: the image of a known vertical move (§4.4.1, hand-move-down-half)
     m0 = servo.tips.mid
@@ -767,6 +833,14 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     toward = sv.plane_direction(servo.T, np.array([0.0, 1.0]))        # image-down: towards the camera
     edge_mid = np.asarray(here.position[:2]) + sv.visible_tip_offset(toward, ax, ay, TIP_WIDTH, FINGER_THICKNESS)
     inward = ax if float((servo.T @ ax)[1]) > 0 else -ax
+    # feel for the top: was the camera's edge the grasped cube's? (a cube behind it can hide it)
+    stepped = hand_move_down_close(ctx, top, inward)
+    if stepped > 0:
+        # the closed fingers' leading side met the top face's far edge within the last step
+        probe = np.asarray(hand.here().position[:2])
+        edge_mid = probe + (TIP_WIDTH / 2.0 - PROBE_STEP / 2.0) * inward
+        hand.move(float(edge_mid[0] - probe[0] + 0.0), float(edge_mid[1] - probe[1]), 0.0)
+        hand.wait()
     cx, cy = edge_mid + 0.5 * ctx.cube * inward
     return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
                        servo.rotations, servo.recoveries, elevation, chose)
