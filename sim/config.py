@@ -36,7 +36,7 @@ class HandGeometry:
     pitching a held part turns it about the line through the fingertips.
     """
 
-    open_width: float = 80.0       #: jaw opening when open (mm between the inner faces)
+    open_width: float = 60.0       #: jaw opening when open (mm between the inner faces): the fingers stay within the next cell
     finger_speed: float = 100.0    #: mm/s each finger (pneumatic)
     finger_thickness: float = 8.0  #: along the jaw axis
     finger_width: float = 20.0     #: across the jaw axis

@@ -19,8 +19,11 @@ import numpy as np
 from sim.part import Part, split_rotation
 from somass.lang.values import Transform
 
-#: A cube counts as touching a support when their faces are within this (mm).
-CONTACT_TOL = 0.5
+#: A cube counts as touching a support when their faces are within this (mm).  Parts
+#: differ in size by up to twice the tolerance per level (±0.3 mm each), so a part
+#: resting on a larger neighbour may hang a little above its other support; it rocks
+#: onto it (a tilt of a few degrees the 2.5D model does not show) rather than falling.
+CONTACT_TOL = 2.0
 #: How far a released cube may already overlap a surface and still rest on it (mm).
 PENETRATION_TOL = 8.0
 

@@ -1,0 +1,96 @@
+"""Seeded SOMASS assemblies (issue 5 benchmark; thesis §4.1.4: 517 real runs, 2.3 % failed).
+
+Runs the planner's chair (plans/chair.txt) on N seeds of the default cell and
+prints the verified count, simulated and wall time per assembly, and the peak
+memory of the process (goals: >= 99 % verified, <= 1 s wall per assembly,
+<= 300 MB).  ``--figures`` plans every figure under plans/shapes with
+``somass plan`` and runs each on N seeds; ``--yaw`` widens the part
+disturbance (the issue's ±30 mm / ±40°).
+
+    python tests/benchmarks/bench_somass.py [--n 100] [--yaw 15] [--figures] [--plan FILE]
+"""
+from __future__ import annotations
+
+import argparse
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from sim.cell import build
+from sim.score import Target, score
+from somass.execution import execute, read_target_header, read_vplus, yaw_reading
+from somass.lang.cellnames import default_cell_path, load_cell_names
+from somass.lang.check import load_checked
+from somass.lang.parser import split_lines
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run_one(plan: Path, seed: int, disturbance) -> tuple[bool, float, float, str]:
+    text = plan.read_text()
+    prog = load_checked(plan, names=load_cell_names(default_cell_path()))
+    header, _ = read_target_header(text)
+    if yaw_reading("auto", header is not None) == "vplus":
+        prog = read_vplus(prog)
+    c = build(None, seed, disturbance=disturbance, cameras=False)
+    ex = execute(prog, c.devices, split_lines(text))
+    if ex.failure is not None:
+        return False, ex.sim_time, ex.wall_time, str(ex.failure)
+    if header is None:
+        return True, ex.sim_time, ex.wall_time, ""
+    s = score(c.world, Target.from_header(header, c.locations, c.spec.cube))
+    return s.verified, ex.sim_time, ex.wall_time, "; ".join(s.reasons)
+
+
+def bench(plan: Path, n: int, disturbance, label: str) -> tuple[int, int]:
+    ok = 0
+    sims, walls = [], []
+    for seed in range(n):
+        v, st, wt, why = run_one(plan, seed, disturbance)
+        ok += v
+        sims.append(st)
+        walls.append(wt)
+        if not v:
+            print(f"  {label} seed {seed}: NOT verified: {why}")
+    print(f"{label}: {ok}/{n} verified ({100.0 * ok / n:.1f} %), sim {sum(sims) / n:.1f} s and wall "
+          f"{sum(walls) / n:.2f} s per assembly ({sum(sims) / sum(walls):.0f}x real time)")
+    return ok, n
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=100)
+    ap.add_argument("--xy", type=float, default=30.0, help="± mm part disturbance")
+    ap.add_argument("--yaw", type=float, default=15.0, help="± degrees part disturbance")
+    ap.add_argument("--figures", action="store_true", help="plan and run every figure under plans/shapes")
+    ap.add_argument("--plan", type=Path, default=ROOT / "plans" / "chair.txt")
+    a = ap.parse_args()
+    dist = (a.xy, a.yaw)
+    print(f"disturbance ±{a.xy:g} mm, ±{a.yaw:g} deg; {a.n} seeds")
+    if a.figures:
+        tot = [0, 0]
+        with tempfile.TemporaryDirectory() as d:
+            for shape in sorted((ROOT / "plans" / "shapes").glob("*.shape")):
+                out = Path(d) / f"{shape.stem}.txt"
+                r = subprocess.run([sys.executable, "-m", "somass", "plan", str(shape), "-o", str(out)],
+                                   capture_output=True, text=True)
+                if r.returncode != 0:
+                    print(f"{shape.stem}: the planner declined ({(r.stderr or r.stdout).strip().splitlines()[-1:]})")
+                    continue
+                k, n = bench(out, a.n, dist, shape.stem)
+                tot[0] += k
+                tot[1] += n
+        print(f"all figures: {tot[0]}/{tot[1]} verified")
+    else:
+        bench(a.plan, a.n, dist, a.plan.stem)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(f"peak memory (max RSS of this process): {peak:.0f} MB (goal <= 300 MB for one run)")
+    t0 = time.perf_counter()
+    del t0
+
+
+if __name__ == "__main__":
+    main()
