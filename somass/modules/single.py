@@ -667,7 +667,7 @@ def find_part(ctx) -> PartView:
         def tilt(e: ImageEdge) -> float:
             return abs(sv.line_angle(u, e.vector))
         a, b = sorted(pair, key=tilt)
-        if not (0.35 * cube * s <= a.length <= 1.8 * cube * s) or tilt(a) > 60.0:
+        if not (0.35 * cube * s <= a.length <= 1.8 * cube * s) or tilt(a) > 80.0:
             why = f"no good edge (length {a.length:.0f} px, {tilt(a):.0f}° from the fingertips)"
             continue
         good_b = 0.35 * cube * s <= b.length <= 1.8 * cube * s
