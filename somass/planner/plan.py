@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from somass.planner.cellfile import PlannerCell
 from somass.planner.padding import pads
 from somass.planner.pieces import BY_NAME, Cell
-from somass.planner.regrasp import Route, Table, reachable
+from somass.planner.regrasp import Route, Table, _risk, reachable
 from somass.planner.sequence import PutGrasp, order, put_grasps
 from somass.planner.shape import Shape
 from somass.planner.solver import Cover
@@ -92,7 +92,7 @@ def plan_cover(shape: Shape, cell: PlannerCell, cells_of: dict[str, tuple[Cell, 
             ok = [g for g in geo[p] if g.state in routes[p]]
             if ok:
                 break
-        usable[p] = sorted(ok, key=lambda g: len(routes[p][g.state].regrasps))
+        usable[p] = sorted(ok, key=lambda g: (len(routes[p][g.state].regrasps), _risk(routes[p][g.state])))
     steps = order(cells_of, margin, lambda p: usable[p])
     if steps is None:
         return None, NO_REGRASP

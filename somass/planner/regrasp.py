@@ -254,7 +254,20 @@ def _regrasps_from(state: Cells, table: Table):
                                     (float(at2[0]), float(at2[1]), at2[2] + 1), tuple(sorted(cells)))
                         out.append((r, new))
                         break
+    # Prefer regrasps whose side grasp holds a cube above the table top: a bottom cube can only be
+    # taken from the side flush with the table's edge, which the simulated cell showed to be fragile.
+    out.sort(key=lambda rn: _side_cube_on_table(rn[0]))
     return out
+
+
+def _risk(route: "Route") -> int:
+    """How many of a route's side grasps hold a cube resting on the table top (fewer is better)."""
+    return sum(_side_cube_on_table(r) for r in route.regrasps)
+
+
+def _side_cube_on_table(r: Regrasp) -> bool:
+    at = r.put_at if r.put.side else r.get_at
+    return at[2] == 1
 
 
 @lru_cache(maxsize=None)
@@ -275,15 +288,16 @@ def reachable(presentation: tuple[Cell, ...], grasped: Cell, table: Table, max_r
             routes[s] = Route(a, snap, ())
             frontier.append(s)
     for _ in range(max_regrasps):
-        nxt = []
-        for s in frontier:
-            seen_here: set[Cells] = set()
-            for r, new in _regrasps_from(s, table):
-                if new in routes or new in seen_here:
+        best: dict[Cells, Route] = {}
+        for st in frontier:
+            base = routes[st]
+            for r, new in _regrasps_from(st, table):
+                if new in routes:
                     continue
-                seen_here.add(new)
-                base = routes[s]
-                routes[new] = Route(base.pick_yaw, base.snap, base.regrasps + (r,))
-                nxt.append(new)
-        frontier = nxt
+                cand = Route(base.pick_yaw, base.snap, base.regrasps + (r,))
+                old = best.get(new)
+                if old is None or _risk(cand) < _risk(old):
+                    best[new] = cand
+        routes.update(best)
+        frontier = list(best)
     return routes
