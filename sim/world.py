@@ -45,8 +45,8 @@ from somass.lang.values import Transform
 MAX_LEVELS = 31
 #: A part faster than this (mm/s) is still moving.
 REST_SPEED = 0.05
-#: Penetration (mm) at which the closing jaw is squeezing a part and stalls.
-SQUEEZE = 0.3
+#: Penetration of both fingers together (mm) at which the closing jaw squeezes a part and stalls.
+SQUEEZE = 0.5
 #: A pusher closer than this (mm) to a part's bounding circle is stepped with the physics.
 CONTACT_MARGIN = 3.0
 
@@ -405,20 +405,23 @@ class World:
     def _check_pinch(self) -> None:
         if self.jaw_stalled or self.held is not None or self.jaw_target >= self.jaw_width:
             return
-        # The pneumatic jaw stalls when it squeezes: both fingers pressing into the same
-        # part, not merely touching a corner of a cube that can still turn square.
-        touched: list[set[pymunk.Body]] = []
+        # The pneumatic jaw stalls when it squeezes: both fingers pressing on the same
+        # part and, between them, pressing into it (pymunk lets one finger sink in
+        # while the other holds the part, so the depths are added).
+        depth: list[dict[pymunk.Body, float]] = []
         for f in self._fingers:
-            s: set[pymunk.Body] = set()
+            d: dict[pymunk.Body, float] = {}
 
-            def seen(arb: pymunk.Arbiter, s: set[pymunk.Body] = s) -> None:
+            def seen(arb: pymunk.Arbiter, d: dict = d, me: pymunk.Body = f.body) -> None:
                 pts = arb.contact_point_set.points
-                if pts and min(pt.distance for pt in pts) < -SQUEEZE:
-                    s.update(sh.body for sh in arb.shapes)
+                if pts:
+                    other = arb.shapes[1].body if arb.shapes[0].body is me else arb.shapes[0].body
+                    d[other] = max(d.get(other, 0.0), -min(pt.distance for pt in pts))
 
             f.body.each_arbiter(seen)
-            touched.append(s)
-        both = touched[0] & touched[1]
+            depth.append(d)
+        both = {b for b in depth[0] if b in depth[1] and depth[0][b] > 0.02 and depth[1][b] > 0.02
+                and depth[0][b] + depth[1][b] > SQUEEZE}
         for name, body in sorted(self._bodies.items()):
             if body in both:
                 self._square_up(name)

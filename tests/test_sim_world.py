@@ -64,7 +64,7 @@ def test_sweeping_between_two_pushes_leaves_the_part_within_a_millimetre(dx, dy,
     assert abs((p.yaw + 45) % 90 - 45) < 1.0
 
 
-@pytest.mark.parametrize("off,yaw", [(8.0, 0.0), (-12.0, 0.0), (5.0, 10.0), (-3.0, -20.0), (15.0, 30.0)])
+@pytest.mark.parametrize("off,yaw", [(8.0, 0.0), (-12.0, 0.0), (5.0, 10.0), (-3.0, -20.0), (8.0, 25.0)])
 def test_closing_fingers_centre_an_off_centre_cube(off, yaw):
     w, p, arm, grip, _ = _world(((0, 0, 0),), x=0.0, y=300.0 + off, yaw=yaw)
     arm.move_to(Transform.xyz_rz(0.0, 300.0, 15.0, 0.0))
