@@ -54,6 +54,8 @@ TOUCH_TOL = 5.0         #: mm: a touch this close to the top's height is the top
 MAX_STEP_IN = 72.0      #: mm: the furthest hand-move-down-close steps towards the camera
 MARKER = "green"        #: the colour of the hand marker (§4.5)
 FOLLOW_DT = 0.4         #: s between the two pictures head-follow differences (the thesis's ~2 Hz full frames, §8.7)
+FOLLOW_WAIT = 4.0       #: s head-follow waits for the hand to show moving before it gives up
+MIN_MOTION = 40         #: changed pixels that count as the hand having moved
 TRACK_DT = 0.08         #: s per fingertip-tracking cycle (12.5 Hz for small windows, §6.9)
 PX_PER_DEG = 16.0       #: the head's empirical gain: image pixels per degree of pan or tilt (§7.3)
 MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remaining move is smaller
@@ -379,18 +381,22 @@ def head_follow(ctx) -> int:
     w, h = _size(cam)
     ref = np.array([(w - 1) / 2.0, 0.35 * (h - 1)])
     clock = ctx.cell.clock
-    steps, misses = 0, 0
+    steps = 0
     while hand.moving:
         a = _grey_frame(cam)
-        clock.sleep(FOLLOW_DT)
-        b = _grey_frame(cam)
-        mot = _find_moving(a, b, level=30, min_area=8)
-        if mot is None:
-            misses += 1
-            if misses > 5 and hand.moving:
-                raise ModuleFailure("head-follow", "lost the moving hand")
-            continue
-        misses = 0
+        waited = 0.0
+        mot = None
+        # a far camera sees a slow hand move little: wait longer for the second picture until it shows
+        while hand.moving and waited < FOLLOW_WAIT:
+            clock.sleep(FOLLOW_DT)
+            waited += FOLLOW_DT
+            mot = _find_moving(a, _grey_frame(cam), level=30, min_area=8)
+            if mot is not None and mot.area >= MIN_MOTION:
+                break
+        if mot is None or mot.area < MIN_MOTION:
+            if hand.moving:
+                raise ModuleFailure("head-follow", f"lost the moving hand (nothing moved in {FOLLOW_WAIT:.0f} s)")
+            break
         _rotate_towards(head, np.asarray(mot.centroid) - ref)
         steps += 1
     return steps
