@@ -20,9 +20,9 @@ from somass.planner.pieces import BY_NAME, BY_PART, Cell, handedness, identify
 class CellFileError(Exception):
     """A cell file the planner cannot use: ``path: error: field 'x': message``."""
 
-    def __init__(self, path: str, field: str, message: str):
+    def __init__(self, path: str, field: str | None, message: str):
         self.path, self.field = path, field
-        super().__init__(f"{path}: error: field '{field}': {message}")
+        super().__init__(f"{path}: error: " + (f"field '{field}': " if field else "") + message)
 
 
 @dataclass(frozen=True)
@@ -111,9 +111,9 @@ def load_planner_cell(path: str | Path) -> PlannerCell:
     try:
         data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError) as exc:
-        raise CellFileError(p, "-", f"cannot read the cell file: {exc}") from None
+        raise CellFileError(p, None, f"cannot read the cell file: {getattr(exc, 'strerror', None) or exc}") from None
     except tomllib.TOMLDecodeError as exc:
-        raise CellFileError(p, "-", f"bad TOML: {exc}") from None
+        raise CellFileError(p, None, f"bad TOML: {exc}") from None
     return planner_cell_from_toml(data, p)
 
 
