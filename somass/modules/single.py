@@ -46,6 +46,7 @@ NEAR = 10.0             #: mm above the part's top where the hand ends (the "nea
 SPEED = 10.0            #: mm/s, the speed of reach's motions (§4.8)
 FINGER_THICKNESS = 8.0  #: mm: the fingertip centres are the jaw opening plus this apart
 TIP_WIDTH = 20.0        #: mm: the white fingertips' width along the hand's x axis
+MARKER_HEIGHT = 105.0   #: mm the marker's centre is above the tool point (the hand's own geometry)
 TIP_LENGTH = 16.0       #: mm: the white fingertips' height; the tool point is at their middle
 PROBE_CLEAR = 3.0       #: mm the fingertips start above the part's top when feeling for it
 PROBE_DEPTH = 12.0      #: mm below the top the fingers may go looking for it
@@ -632,10 +633,15 @@ def find_part(ctx) -> PartView:
         tips = find_hand(ctx)
         s = tips.span / (ctx.cell.gripper.width + FINGER_THICKNESS)      # px per mm at the hand
         mid = tips.mid
-        x0 = int(max(0, mid[0] - 85 * s))
-        x1 = int(min(W, mid[0] + 85 * s))
-        y0 = int(max(0, mid[1] - 15 * s))          # a steep view puts the part up beside the fingertips
-        y1 = int(min(Hh, mid[1] + 220 * s))
+        # Where the top should be: 2h below the fingertips.  The marker is MARKER_HEIGHT above them, so
+        # the image of "down" is known before the hand has moved; a part lying further off (behind, in
+        # the picture higher up) is told apart by that.
+        up = find_hand_marker(ctx) - mid
+        expect = mid - up * (2 * H / MARKER_HEIGHT)
+        x0 = int(max(0, expect[0] - 90 * s))
+        x1 = int(min(W, expect[0] + 90 * s))
+        y0 = int(max(0, min(expect[1] - 45 * s, mid[1] + 4 * s)))
+        y1 = int(min(Hh, expect[1] + 170 * s))
         if x1 - x0 < 8 or y1 - y0 < 8:
             why = "the view below the hand is outside the picture"
             continue
@@ -659,7 +665,7 @@ def find_part(ctx) -> PartView:
                 continue
             i = int(np.argmin(o.corners[:, 1]))
             top = o.corners[i].astype(float)
-            dist = abs(top[0] - mid[0]) + 0.5 * abs(top[1] - (mid[1] + 50 * s))
+            dist = float(np.hypot(*(top - expect)))
             if dist < best_d:
                 best, best_d, best_i = o, dist, i
         if best is None:
