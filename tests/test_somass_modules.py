@@ -66,7 +66,7 @@ def test_zjustz_refuses_a_non_positive_height():
 
 
 @pytest.mark.parametrize("x,y,padx,pady,want", [
-    (1, -1.2, 4.0, 0.0, (34.0, 264.0)), (-1, 1.5, 0.0, 0.0, (-30.0, 345.0)), (0, 1.3, 2.0, 2.0, (2.0, 341.0)),
+    (1, -1.2, 4.0, 0.0, (34.0, 164.0)), (-1, 1.5, 0.0, 0.0, (-30.0, 245.0)), (0, 1.3, 2.0, 2.0, (2.0, 241.0)),
 ])
 def test_zpcalc_writes_its_location_by_reference(x, y, padx, pady, want):
     c, ctx = _cell(0)
