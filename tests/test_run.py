@@ -36,6 +36,18 @@ def test_plan56_runs_every_line_without_a_module_error():
     assert js["yaw_reading"] == "vplus" and r.exit_code == 0  # no target header: ran without error
 
 
+def test_plan56_verbatim_builds_the_chair():
+    """V+ yaws and row.height y numbers: the thesis's own plan builds plans/shapes/chair.shape."""
+    r, js = _run("plan56", "--seed", "2", "--shape", str(ROOT / "plans" / "shapes" / "chair.shape"), "--json")
+    assert r.exit_code == 0 and js["verified"] is True, r.output
+    assert all(p["in_place"] for p in js["parts"].values()) and not js["events"]
+
+
+def test_plan56_read_right_handed_fails_at_b7s_regrasp():
+    r, js = _run("plan56", "--seed", "1", "--yaw", "right", "--json")
+    assert r.exit_code == 1 and js["failed_line"] == 33 and "zmanip" in js["error"]
+
+
 def test_the_planners_chair_verifies():
     r, js = _run(str(ROOT / "plans" / "chair.txt"), "--seed", "3", "--json")
     assert r.exit_code == 0, r.output

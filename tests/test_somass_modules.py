@@ -66,13 +66,31 @@ def test_zjustz_refuses_a_non_positive_height():
 
 
 @pytest.mark.parametrize("x,y,padx,pady,want", [
-    (1, -1.2, 4.0, 0.0, (34.0, 164.0)), (-1, 1.5, 0.0, 0.0, (-30.0, 245.0)), (0, 1.3, 2.0, 2.0, (2.0, 241.0)),
+    (1, -1, 4.0, 0.0, (34.0, 170.0)), (-1, 1, 0.0, 0.0, (-30.0, 230.0)), (0, 1, 2.0, 6.0, (2.0, 236.0)),
 ])
 def test_zpcalc_writes_its_location_by_reference(x, y, padx, pady, want):
     c, ctx = _cell(0)
     ref, box = _ref()
     m.zpcalc(ctx, c.locations["centre"], ref, x, y, padx, pady, 1.0)
     assert box["v"].position[:2] == pytest.approx(want) and box["v"].position[2] == 0.0
+
+
+@pytest.mark.parametrize("y,row,height", [(-1.2, -1.0, 2), (1.2, 1.0, 2), (1.3, 1.0, 3), (1.5, 1.0, 5),
+                                          (1.0, 1.0, 0), (-1.0, -1.0, 0), (0.0, 0.0, 0), (2.0, 2.0, 0)])
+def test_zpcalc_reads_y_as_row_dot_height(y, row, height):
+    """plan56's -1.2 / 1.2 / 1.3 / 1.5: front or back row, grasp height 2, 2, 3, 5 cubes."""
+    assert m.split_row_height(y) == (row, height)
+    c, ctx = _cell(0)
+    ref, box = _ref()
+    m.zpcalc(ctx, c.locations["centre"], ref, 0, y, 0.0, 0.0, 1.0)
+    assert box["v"].position[1:] == pytest.approx((200.0 + 30.0 * row, 30.0 * height))
+
+
+def test_zpcalc_refuses_a_y_that_is_not_row_dot_height():
+    c, ctx = _cell(0)
+    ref, _ = _ref()
+    with pytest.raises(ModuleFailure, match="zpcalc"):
+        m.zpcalc(ctx, c.locations["centre"], ref, 0, 1.25, 0.0, 0.0, 1.0)
 
 
 def test_sinit_opens_lifts_and_raises_the_hand():

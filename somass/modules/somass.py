@@ -282,8 +282,26 @@ def _zpcalc(ctx, origin, loc, x, y, padx, pady, mode):
     if isinstance(mode, bool) or not isinstance(mode, (int, float)) or not math.isfinite(mode) or mode < 0:
         raise ModuleFailure("zpcalc", f"mode {mode!r} is not a put-down mode it knows (drop)")
     c = ctx.cube
-    loc.set(origin @ Transform.trans(float(x) * c + float(padx), float(y) * c + float(pady), 0.0))
+    row, height = split_row_height(float(y))
+    loc.set(origin @ Transform.trans(float(x) * c + float(padx), row * c + float(pady), height * c))
     return None
+
+
+def split_row_height(y: float) -> tuple[float, int]:
+    """zpcalc's second number, ``row.height``: the row in cubes and the grasp height in cubes.
+
+    plan56's numbers are the evidence (docs/module-arguments.md): ``-1.2``,
+    ``1.2``, ``1.3``, ``1.5`` are the front row at grasp height 2, and the back
+    row at heights 2, 3 and 5 — exactly the heights at which its parts tile
+    the chair.  A whole number (the somass planner's plans) has height 0: the
+    put location keeps the origin's height until ``zjustz`` sets it.
+    """
+    row = float(math.trunc(y))
+    frac = abs(y - row)
+    height = int(round(frac * 10))
+    if abs(frac * 10 - height) > 1e-6:
+        raise ModuleFailure("zpcalc", f"y = {y:g} is not row.height (a whole row and one digit of height)")
+    return row, height
 
 
 def _axes(loc: Transform, e: Transform):
