@@ -56,18 +56,21 @@ def zjustz(ctx, loc, n):
 
 @behaviour(
     "zpcalc",
-    objective="Calculate a put-down location in the assembly: loc := origin : TRANS(x*cube + padx, y*cube + pady, 0).",
+    objective="Calculate a put-down location in the assembly: "
+              "loc := origin : TRANS(x*cube + padx, row*cube + pady, height*cube), y read as row.height.",
     params=(
         param("origin", "transform", "in", "where the assembly is built (centre)"),
         param("loc", "transform", "out", "the put-down location it defines (bN.put)"),
         param("x", "real", "in", "x of the grasped cube's centre from origin, cube units"),
-        param("y", "real", "in", "y of the grasped cube's centre from origin, cube units"),
+        param("y", "real", "in", "row.height: the grasped cube's row from origin and, after the point, "
+                                 "its grasp height in cubes (plan56's 1.3 = row 1, height 3; a whole y: height 0)"),
         param("padx", "real", "in", "padding gap added along x, mm (a multiple of gap)"),
         param("pady", "real", "in", "padding gap added along y, mm (a multiple of gap)"),
         param("mode", "symbol", "in", "how the part is released (drop: let go a little above its support)"),
     ),
     assumptions=("the planner's offsets leave gaps large enough for the parts' tolerance (fig. 4-3)",),
-    failures=("mode is not a put-down mode the module knows",),
+    failures=("mode is not a put-down mode the module knows",
+              "y is not row.height (a whole row and one digit of height)"),
     section="§4.1.2, §4.1.3, fig. 4-5",
     family=_FAMILY,
 )
@@ -91,7 +94,8 @@ def zpcalc(ctx, origin, loc, x, y, padx, pady, mode):
     assumptions=("the part lies within about ±30 mm and ±40° of loc (§4.8)",
                  "nothing else lies within the sweep area",
                  "motions are slow enough to be quasi-static (50-100 mm/s, §4.8)"),
-    failures=("the edge meets an obstacle before the end of a sweep",),
+    failures=("the cell has no sweeping edge",
+              "(sensorless: a part beyond its range is left out of place, and zget's snap finds it missing)"),
     section="§4.1.3, fig. 4-6, §7.2",
     family=_FAMILY,
 )
@@ -106,7 +110,10 @@ def zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
     params=(param("loc", "transform", "in", "the grasp: the part's location composed with the grasp rotation"),),
     assumptions=("the part is at loc within the snap's capture range (zpatget or reach put it there)",
                  "the part has a single cube on top"),
-    failures=("the fingers close on nothing",),
+    failures=("the part was not under the fingers at a snap (the jaw closed to less or more than a cube)",
+              "the fingers landed on something above the grasp (the part was not under the fingers)",
+              "the hand is already holding a part",
+              "the part slipped out of the fingers while lifting"),
     section="§4.1.3, fig. 4-7, §7.2",
     family=_FAMILY,
 )
@@ -119,7 +126,9 @@ def zget(ctx, loc):
     objective="Pick up the part at loc with a single snap (for zed, which has two cubes on top).",
     params=(param("loc", "transform", "in", "the grasp: the part's location composed with the grasp rotation"),),
     assumptions=("the part is at loc within the snap's capture range",),
-    failures=("the fingers close on nothing",),
+    failures=("the part was not under the fingers at the snap",
+              "the fingers landed on something above the grasp",
+              "the hand is already holding a part"),
     section="§4.1.3",
     family=_FAMILY,
 )
@@ -144,7 +153,11 @@ def zpick(ctx, loc):
     ),
     assumptions=("the part is in the hand in the orientation the planner expects",
                  "the part is stable on the table during the regrasp (§7.2)"),
-    failures=("the part is not held after the regrasp",),
+    failures=("the hand is empty",
+              "the part was stopped more than half a cube above its place on the regrasp table",
+              "the fingers landed on the part before the regrasp (it fell over on the table)",
+              "the part was not under the fingers at the regrasp",
+              "the part slipped out of the fingers after the regrasp"),
     section="§4.1.3, §7.2",
     family=_FAMILY,
 )
@@ -158,7 +171,7 @@ def zmanip(ctx, table, g1, x1, y1, z1, g2, x2, y2, z2):
     params=(param("loc", "transform", "in", "the put-down: bN.put composed with the grasp rotation"),),
     assumptions=("the part is held in the right orientation",
                  "the place is surrounded by gaps large enough for the parts' tolerance"),
-    failures=("the hand is empty",),
+    failures=("the hand is empty", "loc pitches the wrist (a put-down is vertical)"),
     section="§4.1.3, §7.2",
     family=_FAMILY,
 )
