@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+import cv2
 import numpy as np
 
 from somass.lang.values import Transform
@@ -303,15 +304,37 @@ def find_fingertips(ctx, w, image) -> Tips:
     returns="Tips, with the fingers open",
 )
 def find_hand(ctx) -> Tips:
+    return _hand_pictures(ctx)[0]
+
+
+def _hand_pictures(ctx) -> tuple[Tips, np.ndarray, np.ndarray]:
+    """find-hand, keeping its two pictures (grey, fingers closed and open) for find-part."""
     hand, gripper, _, cam = _devices(ctx, "find-hand")
     hand.wait()
     gripper.close()
     gripper.wait()
-    closed = _white_frame(cam)
+    closed = cam.grab(colour=True)
     gripper.open()
     gripper.wait()
-    opened = _white_frame(cam)
-    return find_fingertips(ctx, subtract_pictures(closed, opened), opened)
+    opened = cam.grab(colour=True)
+    wo = white(opened)
+    tips = find_fingertips(ctx, subtract_pictures(white(closed), wo), wo)
+    return tips, grey(closed), grey(opened)
+
+
+def _without_fingers(tips: Tips, closed: np.ndarray, opened: np.ndarray) -> np.ndarray:
+    """The picture with the fingers open, where the open fingers are replaced by what the closed-finger
+    picture shows there: neither finger hides the part (a steep view puts them over it, §4.7)."""
+    moved = changed(subtract_pictures(closed, opened), 12, 1)
+    moved = cv2.dilate(moved, np.ones((5, 5), np.uint8))
+    n, labels = cv2.connectedComponents(moved, connectivity=8)
+    out = opened.copy()
+    for b in (tips.left, tips.right):
+        x, y = (int(round(v)) for v in b.centroid)
+        if 0 <= y < labels.shape[0] and 0 <= x < labels.shape[1] and labels[y, x] > 0:
+            region = labels == labels[y, x]
+            out[region] = closed[region]
+    return out
 
 
 def _track_window(tips: Tips, frame: tuple[int, int]) -> tuple[int, int, int, int]:
@@ -600,15 +623,27 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
 
 
 # --- the part ----------------------------------------------------------------------------
-def _top_edges(outline, corner_i: int) -> tuple[ImageEdge, ImageEdge] | None:
-    ends = [tuple(map(float, outline.corners[corner_i]))]
-    k = len(outline.corners)
+def _top_edges(outline, corner_i: int, min_length: float) -> tuple[ImageEdge, ImageEdge] | None:
+    """The two edges at corner *corner_i*: to the nearest corner each way that is at least *min_length* off
+    (noise on a small outline splits one straight edge at spurious corners)."""
+    c = outline.corners.astype(float)
+    k = len(c)
     if k < 3:
         return None
-    c = outline.corners
-    before = tuple(map(float, c[(corner_i - 1) % k]))
-    after = tuple(map(float, c[(corner_i + 1) % k]))
-    return ImageEdge(ends[0], before), ImageEdge(ends[0], after)
+    here = c[corner_i]
+
+    def walk(step: int) -> tuple[float, float] | None:
+        for j in range(1, k):
+            q = c[(corner_i + step * j) % k]
+            if float(np.hypot(*(q - here))) >= min_length:
+                return (float(q[0]), float(q[1]))
+        return None
+
+    before, after = walk(-1), walk(1)
+    if before is None or after is None or before == after:
+        return None
+    start = (float(here[0]), float(here[1]))
+    return ImageEdge(start, before), ImageEdge(start, after)
 
 
 @behaviour(
@@ -630,7 +665,7 @@ def find_part(ctx) -> PartView:
     cube = ctx.cube
     why = "nothing below the hand"
     for _attempt in range(3):
-        tips = find_hand(ctx)
+        tips, closed, opened = _hand_pictures(ctx)
         s = tips.span / (ctx.cell.gripper.width + FINGER_THICKNESS)      # px per mm at the hand
         mid = tips.mid
         # Where the top should be: 2h below the fingertips.  The marker is MARKER_HEIGHT above them, so
@@ -640,22 +675,20 @@ def find_part(ctx) -> PartView:
         expect = mid - up * (2 * H / MARKER_HEIGHT)
         x0 = int(max(0, expect[0] - 90 * s))
         x1 = int(min(W, expect[0] + 90 * s))
-        y0 = int(max(0, min(expect[1] - 45 * s, mid[1] + 4 * s)))
+        y0 = int(max(0, min(expect[1] - 50 * s, mid[1] - 20 * s)))   # a steep view puts the part up by the tips
         y1 = int(min(Hh, expect[1] + 170 * s))
         if x1 - x0 < 8 or y1 - y0 < 8:
             why = "the view below the hand is outside the picture"
             continue
         win = (x0, y0, x1 - x0, y1 - y0)
-        g = _grey_frame(cam).copy()
-        for b in (tips.left, tips.right):        # the white fingertips are not the part
-            bx, by, bw, bh = b.bbox
-            g[max(0, by - bh // 2):by + bh + bh // 2, max(0, bx - bw // 2):bx + bw + bw // 2] = 0
+        g = _without_fingers(tips, closed, opened)
         sub = g[y0:y1, x0:x1]
         lo, hi = np.percentile(sub, (50, 99))
         if hi - lo < MIN_CONTRAST:
             raise ModuleFailure("find-part", f"low contrast: the part does not stand out from the table "
                                              f"({hi - lo:.0f} grey levels)")
-        scene = analyse(g, window=win, min_area=(0.3 * cube * s) ** 2)
+        w = int(min(10, max(3, round(cube * s / 3.0))))     # the corner filter's worm, scaled to the cube (§8.5)
+        scene = analyse(g, window=win, min_area=(0.3 * cube * s) ** 2, w=w, a=0.7 * w)
         best, best_d = None, math.inf
         for o in scene.objects:
             if len(o.corners) < 3:
@@ -671,7 +704,7 @@ def find_part(ctx) -> PartView:
         if best is None:
             why = "no object below the hand"
             continue
-        pair = _top_edges(best, best_i)
+        pair = _top_edges(best, best_i, 0.35 * cube * s)
         if pair is None:
             why = "the object below the hand has no corners"
             continue
@@ -835,7 +868,11 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     m1 = servo.tips.mid
     hand_move_track(ctx, (0.0, 0.0, -(H - NEAR)), servo)
     down2 = servo.tips.mid - m1
-    b = edge.midpoint - down2 * (NEAR / (H - NEAR))
+    # The edge's midpoint again, now that T is known: half a cube along the edge from the top corner (the
+    # outline's most reliable point), rather than halfway to a far corner that noise or a neighbour can move.
+    along = sv.plane_direction(servo.T, edge.vector)
+    mid_px = np.asarray(edge.start, float) + servo.T @ (0.5 * ctx.cube * along)
+    b = mid_px - down2 * (NEAR / (H - NEAR))
     hand_move_above(ctx, b, servo)
     # The servo put the centre of the fingertips' *visible* faces over the edge's midpoint; the tool
     # point is behind it, as seen from the camera (the hand's own geometry).  The grasped cube's
