@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Physics:
-    step: float = 0.004        #: fixed physics step (s): 0.4 mm at the 100 mm/s sweeps of §4.7
+    step: float = 0.008        #: fixed physics step (s): 0.64 mm at the 80 mm/s sweeps (a 47th of a cube)
     coarse: int = 10           #: steps taken at once while nothing can touch anything
     mu_table: float = 0.4      #: wood on the black cloth
     #: The gear joint's torque limit is μ·m·g times this lever (mm).  A pushed part

@@ -76,6 +76,7 @@ class _Pusher:
     active: bool = False
     speed: float = 0.0        #: mm/s it moved at in the last step
     gap: float = math.inf     #: mm to the nearest part sharing its level
+    close: tuple = ()         #: the parts within reach of it at the last step
 
 
 def _box(w: float, h: float, cx: float = 0.0, cy: float = 0.0) -> list[tuple[float, float]]:
@@ -121,6 +122,7 @@ class World:
         self._pcache: dict[str, tuple[float, int]] = {}   # per part in the space: reach (mm), level mask
         self._fcache: dict = {}
         self._awake: set[str] = set()   # parts that may move this step
+        self._moved: set[str] = set()   # parts pushed since the world last came to rest
         self._close: list[str] = []
         self.speed_hint = 0.0           # mm/s the hand may move at (the arm sets it)
         self._was_moving = False
@@ -339,9 +341,11 @@ class World:
         if dt > 0:
             p.speed = (math.hypot(x - pos.x, y - pos.y) + abs(da) * max(p.dims) / 2) / dt
         p.gap = self._gap(x, y, ang, p.dims, mask) if mask else math.inf
+        p.close = tuple(self._close) if mask else ()
         p.active = dt > 0 and p.gap < CONTACT_MARGIN + p.speed * dt
         if p.active:
-            self._awake.update(self._close)
+            self._awake.update(p.close)
+            self._moved.update(p.close)
             b.velocity = ((x - pos.x) / dt, (y - pos.y) / dt)
             b.angular_velocity = da / dt
         else:
@@ -357,16 +361,20 @@ class World:
         hw, ht = dims[0] / 2, dims[1] / 2
         best = math.inf
         close = []
+        parts = self.parts
+        hypot = math.hypot
         for name, (radius, levels) in self._pcache.items():
             if not levels & mask:
                 continue
-            p = self.parts[name]
+            p = parts[name]
             dx, dy = p.x - x, p.y - y
-            lx, ly = c * dx + s * dy, -s * dx + c * dy
-            g = math.hypot(max(abs(lx) - hw, 0.0), max(abs(ly) - ht, 0.0)) - radius
+            ex = abs(c * dx + s * dy) - hw
+            ey = abs(-s * dx + c * dy) - ht
+            g = hypot(ex if ex > 0.0 else 0.0, ey if ey > 0.0 else 0.0) - radius
             if g < CONTACT_MARGIN + 20.0:
                 close.append(name)
-            best = min(best, g)
+            if g < best:
+                best = g
         self._close = close
         return best
 
@@ -523,8 +531,31 @@ class World:
                 self._drop(p, cause=cause)
 
     def _after_motion(self) -> None:
-        """Parts have just come to rest: anything pushed off its support falls now."""
-        self._resettle_all(cause="pushed")
+        """Parts have just come to rest: anything pushed off its support falls now.
+
+        Only the parts that moved, and those standing near them, are looked at.
+        """
+        moved = set(self._moved)
+        self._moved.clear()
+        if not moved:
+            return
+        near = set(moved)
+        for name in moved:
+            if name not in self._pcache:
+                continue
+            r1, p1 = self._pcache[name][0], self.parts[name]
+            for other, (r2, _) in self._pcache.items():
+                q = self.parts[other]
+                if math.hypot(p1.x - q.x, p1.y - q.y) < r1 + r2 + 5.0:
+                    near.add(other)
+        for name in sorted(near, key=lambda n: self.parts[n].bottom):
+            if name not in self._bodies:
+                continue
+            p = self.parts[name]
+            others = [o for n, o in self.parts.items() if n != name and n != self.held]
+            st = settle(p, others, self.surfaces)
+            if abs(st.z - p.z) > 0.5 or not st.stable:
+                self._drop(p, cause="pushed")
 
     # --- vertical contact: what stops a descending hand -------------------------
     def vertical_clearance(self) -> float:
@@ -595,6 +626,7 @@ class World:
                 body.velocity = (0.0, 0.0)
                 body.angular_velocity = 0.0
                 self._awake.discard(name)
+        self._moved.update(moving)
         for name in moving:
             self._awake.add(name)
             r1 = self._pcache[name][0]
@@ -607,7 +639,7 @@ class World:
         # Anything a pusher is pressing on stays awake while it presses.
         for pusher in list(self._fingers) + ([self._edge] if self._edge is not None else []):
             if pusher.active:
-                self._awake.update(self._close_to(pusher))
+                self._awake.update(pusher.close)
         return bool(moving)
 
     def _close_to(self, pusher: _Pusher) -> list[str]:
