@@ -87,8 +87,8 @@ def test_find_part_returns_the_top_edge_and_head_follow_hand_to_ends_with_the_pa
 
 @pytest.mark.parametrize("kw, module", [
     (dict(camera={"focal": [160.0, 160.0]}), {"find-fingertips"}),      # a wide-angle lens: tips too small
-    (dict(pitch=(4.0, 4.0)), {"hand-approach", "hand-move-above"}),     # a camera near the horizontal
-    (dict(pitch=(8.0, 8.0)), {"hand-approach", "hand-move-above"}),
+    (dict(pitch=(4.0, 4.0)), {"hand-approach", "hand-move-above", "hand-rotate-to-parallel"}),  # near horizontal
+    (dict(pitch=(8.0, 8.0)), {"hand-approach", "hand-move-above", "hand-rotate-to-parallel"}),
     (dict(raw={"lamp": {"ambient": 0.02, "diffuse": 0.03}}), {"meeting", "find-part"}),  # no contrast
 ])
 def test_failure_conditions_are_named(kw, module):

@@ -58,6 +58,9 @@ MARKER = "green"        #: the colour of the hand marker (§4.5)
 FOLLOW_DT = 0.4         #: s between the two pictures head-follow differences (the thesis's ~2 Hz full frames, §8.7)
 FOLLOW_WAIT = 4.0       #: s head-follow waits for the hand to show moving before it gives up
 MIN_MOTION = 40         #: changed pixels that count as the hand having moved
+FACE_TRIAL = 30.0       #: degrees: hand-face-camera's trial turns either way
+FACE_MAX = 70.0         #: degrees: the most it turns the hand
+FACE_MIN = 8.0          #: degrees: a smaller turn is not worth making
 TRACK_DT = 0.08         #: s per fingertip-tracking cycle (12.5 Hz for small windows, §6.9)
 PX_PER_DEG = 16.0       #: the head's empirical gain: image pixels per degree of pan or tilt (§7.3)
 MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remaining move is smaller
@@ -712,12 +715,59 @@ def find_part(ctx) -> PartView:
         def tilt(e: ImageEdge) -> float:
             return abs(sv.line_angle(u, e.vector))
         a, b = sorted(pair, key=tilt)
-        if not (0.35 * cube * s <= a.length <= 1.8 * cube * s) or tilt(a) > 80.0:
+        if not (0.35 * cube * s <= a.length <= 2.6 * cube * s) or tilt(a) > 80.0:
             why = f"no good edge (length {a.length:.0f} px, {tilt(a):.0f}° from the fingertips)"
             continue
-        good_b = 0.35 * cube * s <= b.length <= 1.8 * cube * s
+        good_b = 0.35 * cube * s <= b.length <= 2.6 * cube * s
         return PartView(tuple(best.corners[best_i].astype(float)), a, b if good_b else None, tips, scene.threshold)
     raise ModuleFailure("find-part", f"no good edge below the hand in 3 tries ({why})")
+
+
+def _span_or_zero(ctx) -> float:
+    try:
+        return find_hand(ctx).span
+    except ModuleFailure:
+        return 0.0
+
+
+@behaviour(
+    "hand-face-camera",
+    objective="Turn the hand about the vertical so that the camera sees its fingers head-on: the fingertips' "
+              "image span is largest then (it goes as the cosine of the angle off head-on).",
+    params=(),
+    assumptions=("the hand is empty, still and in view", "the camera is within ±90° of head-on"),
+    uses=("find-hand", "hand-rotate"),
+    failures=("the fingertips are not seen at any of the trial turns",),
+    section="beyond the thesis (§4.4 assumes the camera within ±15° of head-on; §4.8: the camera pans ±20°)",
+    family=_FAMILY, level="ground",
+    returns="the turn made (degrees)",
+)
+def hand_face_camera(ctx) -> float:
+    """Why: the camera stays where the RTX stands while the hand goes to parts far to the side; seen from
+    45° off head-on the fingertips shrink and, near 90°, hide one behind the other (§4.7's failure).
+    Fitting ``span(φ) = a·cos φ + b·sin φ`` to three trial turns gives the head-on turn atan2(b, a)."""
+    hand = ctx.cell.hand
+    phis = (0.0, FACE_TRIAL, -FACE_TRIAL)
+    spans = []
+    at = 0.0
+    for phi in phis:
+        hand.rotate(phi - at)
+        hand.wait()
+        at = phi
+        spans.append(_span_or_zero(ctx))
+    if max(spans) <= 0.0:
+        hand.rotate(-at)
+        hand.wait()
+        raise ModuleFailure("hand-face-camera", "the fingertips are not seen at any of the trial turns")
+    A = np.array([[math.cos(math.radians(f)), math.sin(math.radians(f))] for f in phis])
+    a, b = np.linalg.lstsq(A, np.asarray(spans), rcond=None)[0]
+    best = math.degrees(math.atan2(b, a)) if a > 0 else phis[int(np.argmax(spans))]
+    best = max(-FACE_MAX, min(FACE_MAX, best))
+    if abs(best) < FACE_MIN:
+        best = 0.0
+    hand.rotate(best - at)
+    hand.wait()
+    return best
 
 
 # --- the strategy ------------------------------------------------------------------------
@@ -903,6 +953,7 @@ def reach_run(ctx, p: Transform) -> ReachResult:
         meeting(ctx)
         hand.speed = SPEED
         head_follow_hand_to(ctx, p)
+        hand_face_camera(ctx)
         view = find_part(ctx)
         result = hand_approach(ctx, view)
     finally:
@@ -919,7 +970,7 @@ def reach_run(ctx, p: Transform) -> ReachResult:
                  "the camera can see the hand at the meeting place",
                  "the part stands out from the dark table",
                  "the camera looks at the fingers roughly head-on, from the hand's −x side (§4.4)"),
-    uses=("meeting", "head-follow-hand-to", "find-part", "hand-approach"),
+    uses=("meeting", "head-follow-hand-to", "hand-face-camera", "find-part", "hand-approach"),
     failures=("meeting: the camera cannot see the hand marker",
               "find-part: no good edge below the hand in 3 tries",
               "find-part: low contrast",
