@@ -14,10 +14,12 @@ A part is **in place** when
 
 * the cells it occupies (each cube's centre rounded to the grid) are its
   target cells (or, with only a figure, lie in the figure);
-* every cube centre is within ``POSITION_TOL`` of its cell centre — a
-  third of a cube, 10 mm: more than the padding gaps the planner leaves (up
-  to ``3·gap`` = 6 mm along an axis in the chair) plus the parts' tolerance,
-  less than half a cube, so a part counted in place is never in the wrong cell;
+* every cube centre is within ``POSITION_TOL`` of its cell centre, shifted
+  by the part's planned pads when the header gives them (``pads`` × ``gap``:
+  padding and finger gaps, docs/planner.md) — a third of a cube, 10 mm: more
+  than the put-down and tolerance errors (and than the plain padding gaps,
+  for a target without pads), less than half a cube, so a part counted in
+  place is never in the wrong cell;
 * its yaw is within ``YAW_TOL`` (5°) of the grid's axes;
 * it is at rest and supported: resting on what is below it, not toppled,
   not in the hand.
@@ -55,6 +57,9 @@ class Target:
     parts: dict[str, frozenset[Cell3]] | None = None
     figure: frozenset[Cell3] | None = None
     name: str = ""
+    #: part name -> (x, y) mm its cells are shifted by in the origin's frame: the planned padding
+    #: and finger gaps (header ``pads`` times ``gap``, docs/planner.md); scored against cells + pads.
+    pads: dict[str, tuple[float, float]] | None = None
 
     @staticmethod
     def from_header(data: dict, locations: dict[str, Transform], cube: float) -> "Target":
@@ -108,7 +113,17 @@ class Target:
         if not isinstance(c, (int, float)) or c <= 0:
             raise TargetError("somass-target: field cube: expected a positive number")
         name = data.get("figure") if isinstance(data.get("figure"), str) else data.get("name", "")
-        return Target(o, float(c), parts, figure, str(name))
+        pads = None
+        if "pads" in data:
+            g, pv = data.get("gap", 0.0), data["pads"]
+            if not isinstance(g, (int, float)) or isinstance(g, bool) or g < 0:
+                raise TargetError("somass-target: field gap: expected a number >= 0 (mm)")
+            if not isinstance(pv, dict) or not all(
+                    isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                                                for x in v) for v in pv.values()):
+                raise TargetError("somass-target: field pads: expected an object of part name -> [px, py] gaps")
+            pads = {str(k): (float(v[0]) * g, float(v[1]) * g) for k, v in pv.items()}
+        return Target(o, float(c), parts, figure, str(name), pads)
 
 
 @dataclass(frozen=True)
@@ -146,9 +161,11 @@ def _grid(world: World, name: str, target: Target) -> tuple[list[Cell3], float, 
     inv = target.origin.inverse()
     c = target.cube
     cells, worst = [], 0.0
+    px, py = (target.pads or {}).get(name, (0.0, 0.0))
     for (i, j, k) in p.cells:
         w = (pose @ Transform.trans(p.cube * i, p.cube * j, p.cube * k)).position
         lx, ly, lz = inv.apply(w)
+        lx, ly = lx - px, ly - py   # where the plan put it: its cells shifted by its pads
         cell = (int(round(lx / c)), int(round(ly / c)), int(round(lz / c - 0.5)))
         ideal = np.array([cell[0] * c, cell[1] * c, (cell[2] + 0.5) * c])
         worst = max(worst, float(np.linalg.norm(np.array([lx, ly, lz]) - ideal)))

@@ -4,8 +4,9 @@ The planner is "designed to have as little knowledge as possible about the
 details of the real world" (§4.1.2): it needs only how each part lies before
 it is picked up (its *presentation*, ``[parts.bN].cubes``, in cube units in
 the frame of ``bN.get``), the nominal get heights (to know when a
-``zjustz`` is needed), the cube size, the padding gap, and the size of the
-small regrasp table (which parts are stable on it).  The file is read with
+``zjustz`` is needed), the cube size, the padding gap, the size of the
+small regrasp table (which parts are stable on it), and the jaw's opening and
+finger size (``[hand]``: how much room a finger needs at a put-down).  The file is read with
 :mod:`tomllib`; a bad field is reported by its dotted name.
 """
 from __future__ import annotations
@@ -15,6 +16,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from somass.planner.pieces import BY_NAME, BY_PART, Cell, handedness, identify
+
+
+#: mm left between an opened finger and a placed neighbour (the Adept's accuracy, part tolerance, drop error)
+FINGER_CLEARANCE = 3.0
 
 
 class CellFileError(Exception):
@@ -55,6 +60,20 @@ class PlannerCell:
     gap: float
     table_size: tuple[float, float]
     presentations: dict[str, Presentation]  #: by part id b1 … b7
+    open_width: float = 60.0       #: ``[hand].open_width``: jaw opening, mm between the inner faces
+    finger_thickness: float = 8.0  #: ``[hand].finger_thickness``: along the closing axis, mm
+    finger_width: float = 20.0     #: ``[hand].finger_width``: across the closing axis, mm
+
+    @property
+    def finger_gap(self) -> float:
+        """The room (mm, face to face) a finger needs between the grasped cube and a placed neighbour.
+
+        The pneumatic gripper is close-open only (§4.3), so at the put-down
+        each finger sweeps from the grasped cube's face out to the open jaw's
+        outer face: ``open_width/2 + finger_thickness - cube/2``, plus
+        :data:`FINGER_CLEARANCE` for the arm's and the parts' errors.
+        """
+        return self.open_width / 2 + self.finger_thickness - self.cube / 2 + FINGER_CLEARANCE
 
 
 def _num(path, field, v) -> float:
@@ -73,6 +92,16 @@ def planner_cell_from_toml(data: dict, path: str = "<cell>") -> PlannerCell:
     if not isinstance(size, list) or len(size) != 2:
         raise CellFileError(path, "regrasp_table.size", "must be [x, y] in mm")
     table_size = (_num(path, "regrasp_table.size", size[0]), _num(path, "regrasp_table.size", size[1]))
+    hand = data.get("hand", {})
+    if not isinstance(hand, dict):
+        raise CellFileError(path, "hand", "must be a table")
+    jaw = {}
+    for key, default in (("open_width", 60.0), ("finger_thickness", 8.0), ("finger_width", 20.0)):
+        jaw[key] = _num(path, f"hand.{key}", hand.get(key, default))
+        if jaw[key] <= 0:
+            raise CellFileError(path, f"hand.{key}", "must be positive")
+    if jaw["open_width"] <= cube:
+        raise CellFileError(path, "hand.open_width", f"must be wider than the cube ({cube:g} mm)")
     parts = data.get("parts")
     if not isinstance(parts, dict):
         raise CellFileError(path, "parts", "the planner needs a [parts.bN] table for each of b1 … b7")
@@ -103,7 +132,7 @@ def planner_cell_from_toml(data: dict, path: str = "<cell>") -> PlannerCell:
         if not isinstance(get, list) or len(get) not in (3, 4):
             raise CellFileError(path, f"{f}.get", "must be [x, y, z] or [x, y, z, yaw]")
         pres[part] = Presentation(part, piece.name, cells, _num(path, f"{f}.get", get[2]))
-    return PlannerCell(path, str(data.get("name", Path(path).stem)), cube, gap, table_size, pres)
+    return PlannerCell(path, str(data.get("name", Path(path).stem)), cube, gap, table_size, pres, **jaw)
 
 
 def load_planner_cell(path: str | Path) -> PlannerCell:

@@ -12,8 +12,16 @@ the stages are tried in the thesis's order:
 3. put-down grasps with finger clearance;
 4. regrasps for the 5-DOF arm (:mod:`somass.planner.regrasp`);
 
-then padding (:mod:`somass.planner.padding`).  The first cover that passes
-every stage is the plan.  When none does, the result says how many covers
+then padding (:mod:`somass.planner.padding`), and a check in millimetres that
+the padded build has room (:mod:`somass.planner.room`).  The first cover that
+passes every stage is the plan.
+
+Finger clearance (§4.1.2: the parts "have adequate space between them for the
+part acquiring operation"): an order whose fingers never go beside a placed
+cube is preferred; when a cover has none (the last part of a 3×3×3 cube is
+always boxed in), fingers may go between the grasped cube and a placed one and
+padding leaves a *finger gap* there.  ``strict=True`` keeps the stricter rule
+(no finger beside a placed cube at all).  When none does, the result says how many covers
 each stage rejected, so the user learns *why* a figure cannot be built.
 """
 from __future__ import annotations
@@ -22,9 +30,10 @@ from collections import Counter
 from dataclasses import dataclass, field
 
 from somass.planner.cellfile import PlannerCell
-from somass.planner.padding import pads
+from somass.planner.padding import finger_constraints, gaps_for, pads
 from somass.planner.pieces import BY_NAME, Cell
 from somass.planner.regrasp import Route, Table, _risk, reachable
+from somass.planner.room import room
 from somass.planner.sequence import PutGrasp, order, put_grasps
 from somass.planner.shape import Shape
 from somass.planner.solver import Cover
@@ -33,7 +42,8 @@ NO_ORDER = "no stable order"
 NO_CLEARANCE = "no grasp clearance"
 NO_REGRASP = "no regrasp"
 NO_PADDING = "no padding"
-REASONS = (NO_ORDER, NO_CLEARANCE, NO_REGRASP, NO_PADDING)
+NO_ROOM = "no room for the finger gaps"
+REASONS = (NO_ORDER, NO_CLEARANCE, NO_REGRASP, NO_PADDING, NO_ROOM)
 
 
 @dataclass(frozen=True)
@@ -55,6 +65,7 @@ class Plan:
     solution: int              #: which unique cover (1-based), as ``somass solve`` lists them
     image: int                 #: which of its images under the figure's symmetries (0: as listed)
     steps: tuple[PartPlan, ...]
+    finger_gaps: int = 0       #: how many faces got a finger gap instead of a padding gap
 
 
 @dataclass(frozen=True)
@@ -73,13 +84,22 @@ def _table(cell: PlannerCell) -> Table:
 
 
 def plan_cover(shape: Shape, cell: PlannerCell, cells_of: dict[str, tuple[Cell, ...]],
-               solution: int = 0, image: int = 0) -> tuple[Plan | None, str | None]:
+               solution: int = 0, image: int = 0, strict: bool = False) -> tuple[Plan | None, str | None]:
     """Stages 2–4 and padding for one cover (part id → cells).  Returns (plan, None) or (None, reason)."""
     margin = cell.gap / cell.cube
     if order(cells_of, margin, None) is None:
         return None, NO_ORDER
     geo = {p: put_grasps(cells) for p, cells in cells_of.items()}
-    if order(cells_of, margin, lambda p: geo[p]) is None:
+    finger = None if strict else gaps_for(cell.finger_gap, cell.gap)
+
+    def ordered(grasps):
+        """Prefer an order needing no finger gap; else (unless strict) the one needing fewest."""
+        steps = order(cells_of, margin, grasps)
+        if steps is None and finger is not None:
+            steps = order(cells_of, margin, grasps, finger_gaps=True)
+        return steps
+
+    if ordered(lambda p: geo[p]) is None:
         return None, NO_CLEARANCE
     table = _table(cell)
     routes = {}
@@ -93,23 +113,29 @@ def plan_cover(shape: Shape, cell: PlannerCell, cells_of: dict[str, tuple[Cell, 
             if ok:
                 break
         usable[p] = sorted(ok, key=lambda g: (len(routes[p][g.state].regrasps), _risk(routes[p][g.state])))
-    steps = order(cells_of, margin, lambda p: usable[p])
+    steps = ordered(lambda p: usable[p])
     if steps is None:
         return None, NO_REGRASP
-    shifts = pads(cells_of)
+    extra = finger_constraints(steps, cells_of, finger) if finger is not None else []
+    shifts = pads(cells_of, extra)
     if shifts is None:
         return None, NO_PADDING
+    if extra and room(steps, cells_of, shifts, cell) is not None:
+        return None, NO_ROOM
     out = []
     for s in steps:
         pres = cell.presentations[s.part]
         assert s.grasp is not None
         out.append(PartPlan(s.part, pres.piece, cells_of[s.part], s.grasp, routes[s.part][s.grasp.state],
                             shifts[s.part]))
-    return Plan(shape, cell, solution, image, tuple(out)), None
+    return Plan(shape, cell, solution, image, tuple(out), len(extra)), None
 
 
-def plan_figure(shape: Shape, cell: PlannerCell, solution: int | None = None) -> PlanResult:
-    """The first buildable cover of the figure (or of unique cover ``solution`` only), with the tally."""
+def plan_figure(shape: Shape, cell: PlannerCell, solution: int | None = None, strict: bool = False) -> PlanResult:
+    """The first buildable cover of the figure (or of unique cover ``solution`` only), with the tally.
+
+    ``strict``: no finger may go beside a placed cube (no finger gaps).
+    """
     cover = Cover(shape)
     if solution is not None:
         uniq = cover.unique(limit=solution)
@@ -129,7 +155,7 @@ def plan_figure(shape: Shape, cell: PlannerCell, solution: int | None = None) ->
             sol = cover.solution(images[i])
             cells_of = {part_of[p.piece]: p.cells for p in sol.placements}
             tried += 1
-            plan, why = plan_cover(shape, cell, cells_of, k, i)
+            plan, why = plan_cover(shape, cell, cells_of, k, i, strict)
             if plan is not None:
                 return PlanResult(plan, tried, dict(tally))
             tally[why] += 1

@@ -90,7 +90,7 @@ class Step:
 
 
 def order(cells_of: dict[str, tuple[Cell, ...]], margin: float,
-          grasps: Callable[[str], list[PutGrasp]] | None) -> list[Step] | None:
+          grasps: Callable[[str], list[PutGrasp]] | None, finger_gaps: bool = False) -> list[Step] | None:
     """A stable assembly order, each part with its put grasp; None if there is none.
 
     ``grasps(part)`` lists the put grasps allowed for a part in preference
@@ -98,6 +98,13 @@ def order(cells_of: dict[str, tuple[Cell, ...]], margin: float,
     bit mask over the other parts first (which parts must not be placed yet,
     which parts support it), so the depth-first search over sets of placed
     parts is a few integer operations per step.
+
+    With ``finger_gaps`` a finger may go where a placed cube is: padding will
+    leave a *finger gap* there (:mod:`somass.planner.padding`).  Then the
+    order (and each part's grasp) is the one needing the fewest finger gaps
+    over the whole assembly, found by dynamic programming over the sets of
+    placed parts; ties go to the lowest-first order and the first grasp in
+    preference order.
     """
     parts = sorted(cells_of, key=lambda p: (min(c[2] for c in cells_of[p]), max(c[2] for c in cells_of[p]), p))
     n = len(parts)
@@ -122,17 +129,22 @@ def order(cells_of: dict[str, tuple[Cell, ...]], margin: float,
                 under[i].append(((x, y, z), j))
                 supporters[i] |= 1 << j
     options: list[list[tuple[int, PutGrasp]]] = []
+    finger_owners: list[list[tuple[tuple[int, ...], PutGrasp]]] = []   # per option, each finger's part bit
     for i, p in enumerate(parts):
-        opts = []
+        opts, fo = [], []
         for o in (grasps(p) if grasps else []):
             block = 0
+            bits = []
             for f in o.fingers:
                 j = owner.get(f)
                 if j is not None and j != i:
                     block |= 1 << j
+                    bits.append(1 << j)
             opts.append((block, o))
+            fo.append((tuple(bits), o))
         options.append(opts)
-    if grasps is not None:
+        finger_owners.append(fo)
+    if grasps is not None and not finger_gaps:
         # Quick necessary test: some part must be able to go last, with everything else in place.
         highest = max(top)
         if not any(above[i] == 0 and top[i] == highest and any(block == 0 for block, _ in options[i])
@@ -147,6 +159,9 @@ def order(cells_of: dict[str, tuple[Cell, ...]], margin: float,
             sup = tuple(c for c, j in under[i] if j < 0 or placed >> j & 1)
             stable_memo[key] = bool(sup) and _stable_on(cells_t[i], sup, margin)
         return stable_memo[key]
+
+    if grasps is not None and finger_gaps:
+        return _fewest_gaps(parts, above, top, finger_owners, stable)
 
     full = (1 << n) - 1
     failed: set[int] = set()
@@ -172,3 +187,32 @@ def order(cells_of: dict[str, tuple[Cell, ...]], margin: float,
         return None
 
     return dfs(0, 0)
+
+
+def _fewest_gaps(parts, above, top, finger_owners, stable) -> list[Step] | None:
+    """The order needing the fewest finger gaps (see :func:`order`), or None when no stable order exists."""
+    n = len(parts)
+    full = (1 << n) - 1
+    memo: dict[int, tuple[int, list[Step]] | None] = {}
+
+    def best(placed: int, height: int) -> tuple[int, list[Step]] | None:
+        if placed == full:
+            return 0, []
+        if placed in memo:   # the height is the placed parts' top: a function of ``placed``
+            return memo[placed]
+        found: tuple[int, list[Step]] | None = None
+        for i in range(n):
+            bit = 1 << i
+            if placed & bit or placed & above[i] or top[i] < height or not finger_owners[i] or not stable(i, placed):
+                continue
+            costs = [sum(1 for b in bits if b & placed) for bits, _ in finger_owners[i]]
+            cost = min(costs)
+            g = finger_owners[i][costs.index(cost)][1]
+            rest = best(placed | bit, max(height, top[i]))
+            if rest is not None and (found is None or cost + rest[0] < found[0]):
+                found = (cost + rest[0], [Step(parts[i], g)] + rest[1])
+        memo[placed] = found
+        return found
+
+    r = best(0, 0)
+    return None if r is None else r[1]
