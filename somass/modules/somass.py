@@ -339,8 +339,13 @@ def _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
     ranges = [(float(lo1) * c, float(hi1) * c), (float(lo2) * c, float(hi2) * c)]
     z = gz + SWEEP_CLEAR
     thick = getattr(edge, "thickness", 10.0)
-    for k, (e, (lo, hi)) in enumerate(((e1, ranges[0]), (e2, ranges[1])) * ROUNDS):
-        k, rnd = k % 2, k // 2
+    passes = [(0, e1, ranges[0]), (1, e2, ranges[1])]
+    # The first round pushes the part broadside first: a long part pushed end on
+    # turns unpredictably, pushed on its long side it squares up (Mason).  The last
+    # round keeps figure 4-6's order, x then y.
+    broadside = sorted(passes, key=lambda q: -(ranges[1 - q[0]][1] - ranges[1 - q[0]][0]))
+    order = [(0, q) for q in broadside] + [(r, q) for r in range(1, ROUNDS) for q in passes]
+    for rnd, (k, e, (lo, hi)) in order:
         d, n, axis = _axes(loc, e)
         olo, ohi = ranges[1 - k]
         m = loc.matrix[:2, 1 - axis]
