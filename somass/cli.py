@@ -180,7 +180,10 @@ def show_cmd(shape: str, k: int, output: str) -> None:
               help="Plan only unique cover K (as 'somass solve' lists them) and its symmetric images.")
 @click.option("--cell", "cell_path", type=click.Path(dir_okay=False), default=None,
               help="The cell file with the parts' presentations (default: plans/cells/default.toml).")
-def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_path: str | None) -> None:
+@click.option("--strict-clearance", is_flag=True, default=False,
+              help="No finger beside a placed cube at the put-down (no finger gaps; declines the Soma cube).")
+def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_path: str | None,
+             strict_clearance: bool) -> None:
     """Plan the assembly of SHAPE: cover, stable order, grasps, regrasps, padding (§4.1.2); write the plan."""
     from somass.planner.cellfile import CellFileError, default_cell_path, load_planner_cell
     from somass.planner.emit import emit
@@ -192,7 +195,7 @@ def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_p
     except CellFileError as exc:
         click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
-    res = plan_figure(fig, cell, solution=k)
+    res = plan_figure(fig, cell, solution=k, strict=strict_clearance)
     if res.plan is None:
         if k is not None and res.covers_tried == 0:
             click.echo(f"{shape}: error: --solution {k}, but the figure has fewer unique solutions", err=True)
@@ -216,7 +219,8 @@ def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_p
         click.echo(f"{output}: error: cannot write the plan: {exc.strerror}", err=True)
         raise SystemExit(EXIT_BAD_INPUT)
     click.echo(f"wrote {output}: {fig.name}, {len(res.plan.steps)} parts, "
-               f"{sum(len(s.route.regrasps) for s in res.plan.steps)} regrasps ({res.explain()})")
+               f"{sum(len(s.route.regrasps) for s in res.plan.steps)} regrasps, "
+               f"{res.plan.finger_gaps} finger gap(s) ({res.explain()})")
 
 
 # --- cell: render (issue 4) --------------------------------------------------
