@@ -1,0 +1,48 @@
+"""Vision-guided plans: somass plan --acquire reach, run by somass run (thesis §4.7, §4.8).
+
+The thesis ran each of 6 plans twice with the parts disturbed ±30 mm / ±15°
+and saw no failure (§4.7).  Here: the chair on the reach cell (the default
+cell with the camera placed for reach) over seeds, the issue's done-when
+(the default cell, seed 4), and plan56-reach.
+"""
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from somass.cli import cli
+
+ROOT = Path(__file__).resolve().parents[1]
+REACH_CELL = str(ROOT / "plans/cells/reach.toml")
+
+
+@pytest.fixture(scope="module")
+def chair_plans(tmp_path_factory):
+    d = tmp_path_factory.mktemp("plans")
+    out = {}
+    for name, cell in (("default", None), ("reach", REACH_CELL)):
+        path = d / f"chair-{name}.txt"
+        args = ["plan", str(ROOT / "plans/shapes/chair.shape"), "--acquire", "reach", "-o", str(path)]
+        if cell:
+            args += ["--cell", cell]
+        r = CliRunner().invoke(cli, args)
+        assert r.exit_code == 0, r.output
+        text = path.read_text()
+        assert "CALL reach(" in text and "zpatget" not in text.split("\n", 3)[-1]
+        out[name] = str(path)
+    return out
+
+
+@pytest.mark.parametrize("cell, seed", [("reach", 4), ("reach", 5), ("reach", 6), ("default", 4)])
+def test_chair_by_reach_verifies(chair_plans, cell, seed):
+    args = ["run", chair_plans[cell], "--seed", str(seed)]
+    if cell == "reach":
+        args += ["--cell", REACH_CELL]
+    r = CliRunner().invoke(cli, args)
+    assert r.exit_code == 0, r.output[-1500:]
+    assert "verified: the assembly is the target figure" in r.output
+
+
+def test_plan56_reach_runs():
+    r = CliRunner().invoke(cli, ["run", str(ROOT / "plans/plan56-reach.txt"), "--seed", "4"])
+    assert r.exit_code == 0, r.output[-1500:]
