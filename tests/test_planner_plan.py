@@ -30,8 +30,12 @@ ROOT = Path(__file__).resolve().parents[1]
 SHAPES = sorted(glob.glob(str(ROOT / "plans" / "shapes" / "*.shape")))
 #: Figures the default cell can build (from the planner; the executor below checks each plan).
 #: The others are declined with reasons; test_declined_figures_say_why checks that.
-BUILDABLE = ["bathtub", "chair", "pyramid", "sofa", "tower"]
-DECLINED = ["bench", "steps"]   # the cube is declined too, but takes seconds: see test_cube_cover_1_declined
+BUILDABLE = ["bathtub", "bench", "chair", "cube", "pyramid", "sofa", "steps", "tower"]
+#: With finger gaps (docs/planner.md, stage 3) every figure here plans; under --strict-clearance these
+#: are declined (the cube too, after all its covers: see test_cube_cover_1_strictly_declined).
+STRICTLY_DECLINED = ["bench", "steps"]
+#: Figures whose plans need finger gaps, and how many (from the planner; the replay below checks each gap).
+FINGER_GAPS = {"bench": 2, "cube": 2, "steps": 2}
 
 
 @pytest.fixture(scope="module")
@@ -119,10 +123,16 @@ def test_plan_checks_and_builds_its_target(name, acquire, cell, tmp_path):
 
 @pytest.mark.parametrize("name", BUILDABLE)
 def test_order_is_stable_and_grasps_clear(name, cell):
-    """Replay the order: each part lowered vertically, supported, on top, fingers free."""
+    """Replay the order: each part lowered vertically, supported, on top, fingers free or given a finger gap."""
+    from somass.planner.room import room
+
     res = plan_figure(load_shape(ROOT / "plans" / "shapes" / f"{name}.shape"), cell)
+    assert res.plan.finger_gaps == FINGER_GAPS.get(name, 0)
+    owner = {c: s.part for s in res.plan.steps for c in s.cells}
+    pad = {s.part: s.pad for s in res.plan.steps}
     placed: set = set()
     top = 0
+    gaps = 0
     for s in res.plan.steps:
         cells = set(s.cells)
         assert not any((x, y, z2) in placed for x, y, z in cells for z2 in range(z + 1, 10)), "passes through"
@@ -131,9 +141,16 @@ def test_order_is_stable_and_grasps_clear(name, cell):
         g = s.grasp.cube
         assert g in cells and g[2] == max(z for *_, z in cells)
         for f in s.grasp.fingers:
-            assert f not in placed and f not in cells
+            assert f not in cells
+            if f in placed:   # a finger gap: the faces are at least cell.finger_gap apart along the finger's axis
+                axis = 0 if f[0] != g[0] else 1
+                sign = f[axis] - g[axis]
+                assert sign * (pad[owner[f]][axis] - pad[s.part][axis]) * cell.gap >= cell.finger_gap
+                gaps += 1
         placed |= cells
         top = max(top, g[2])
+    assert gaps == res.plan.finger_gaps
+    assert room(res.plan.steps, {s.part: s.cells for s in res.plan.steps}, pad, cell) is None
 
 
 def test_chair_txt_is_the_planners_output(cell):
@@ -152,25 +169,43 @@ def test_deterministic(tmp_path):
     assert outs[0] == outs[1]
 
 
-@pytest.mark.parametrize("name", DECLINED)
-def test_declined_figures_say_why(name, tmp_path):
+@pytest.mark.parametrize("name", STRICTLY_DECLINED)
+def test_strictly_declined_figures_say_why(name, tmp_path):
     out = tmp_path / "x.txt"
-    r = CliRunner().invoke(cli, ["plan", str(ROOT / "plans" / "shapes" / f"{name}.shape"), "-o", str(out)])
+    r = CliRunner().invoke(cli, ["plan", str(ROOT / "plans" / "shapes" / f"{name}.shape"), "-o", str(out),
+                                 "--strict-clearance"])
     assert r.exit_code == 1
-    assert "no buildable plan" in r.output and any(reason in r.output for reason in REASONS)
+    assert "no buildable plan" in r.output and "no grasp clearance" in r.output
     assert not out.exists(), "a failed plan writes nothing"
+    ok = CliRunner().invoke(cli, ["plan", str(ROOT / "plans" / "shapes" / f"{name}.shape"), "-o", str(out)])
+    assert ok.exit_code == 0 and f"{FINGER_GAPS[name]} finger gap(s)" in ok.output
 
 
-def test_cube_cover_1_declined(cell):
-    """Under the finger-clearance rule the last part of a 3x3x3 cube can never be put: docs/planner.md."""
-    res = plan_figure(load_shape(ROOT / "plans/shapes/cube.shape"), cell, solution=1)
+def test_cube_cover_1_strictly_declined(cell):
+    """Without finger gaps the last part of a 3x3x3 cube can never be put: docs/planner.md."""
+    res = plan_figure(load_shape(ROOT / "plans/shapes/cube.shape"), cell, solution=1, strict=True)
     assert res.plan is None and res.covers_tried == 48
-    assert sum(res.tally.values()) == 48
+    assert sum(res.tally.values()) == 48 and res.tally.get("no grasp clearance", 0) > 0
+    assert set(res.tally) <= {"no stable order", "no grasp clearance"}
 
 
-def test_every_figure_plans_or_declines():
+def test_every_figure_plans():
     names = {Path(p).stem for p in SHAPES}
-    assert names == set(BUILDABLE) | set(DECLINED) | {"cube"}
+    assert names == set(BUILDABLE)
+
+
+def test_a_declined_figure_says_why(tmp_path):
+    """A regrasp table too small to hold any part: every chair cover fails, both passes are tallied, exit 1."""
+    cell = tmp_path / "tiny.toml"
+    text = (ROOT / "plans/cells/default.toml").read_text()
+    assert "size = [150.0, 150.0]" in text
+    cell.write_text(text.replace("size = [150.0, 150.0]", "size = [10.0, 10.0]"))
+    out = tmp_path / "x.txt"
+    r = CliRunner().invoke(cli, ["plan", str(ROOT / "plans/shapes/chair.shape"), "--cell", str(cell), "-o", str(out)])
+    assert r.exit_code == 1, r.output
+    assert "no buildable plan" in r.output and "without finger gaps 260 cover(s) tried" in r.output
+    assert "with finger gaps 260 cover(s) tried, rejected: 260 no regrasp" in r.output
+    assert not out.exists(), "a failed plan writes nothing"
 
 
 def test_solution_option(tmp_path):

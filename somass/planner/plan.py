@@ -73,10 +73,14 @@ class PlanResult:
     plan: Plan | None
     covers_tried: int
     tally: dict[str, int] = field(default_factory=dict)
+    strict: "PlanResult | None" = None   #: the search without finger gaps that came first, when it failed
 
     def explain(self) -> str:
         parts = [f"{n} {r}" for r, n in sorted(self.tally.items(), key=lambda kv: REASONS.index(kv[0]))]
-        return f"{self.covers_tried} cover(s) tried, rejected: " + (", ".join(parts) if parts else "none")
+        own = f"{self.covers_tried} cover(s) tried, rejected: " + (", ".join(parts) if parts else "none")
+        if self.strict is None:
+            return own
+        return f"without finger gaps {self.strict.explain()}; with finger gaps {own}"
 
 
 def _table(cell: PlannerCell) -> Table:
@@ -134,8 +138,18 @@ def plan_cover(shape: Shape, cell: PlannerCell, cells_of: dict[str, tuple[Cell, 
 def plan_figure(shape: Shape, cell: PlannerCell, solution: int | None = None, strict: bool = False) -> PlanResult:
     """The first buildable cover of the figure (or of unique cover ``solution`` only), with the tally.
 
-    ``strict``: no finger may go beside a placed cube (no finger gaps).
+    Every cover is tried without finger gaps first; only when none builds so
+    are the covers tried again allowing them (``strict``: never), so a figure
+    that can be built without finger gaps always is.
     """
+    first = _search(shape, cell, solution, True)
+    if first.plan is not None or strict or first.covers_tried == 0:
+        return first
+    second = _search(shape, cell, solution, False)
+    return PlanResult(second.plan, second.covers_tried, second.tally, first)
+
+
+def _search(shape: Shape, cell: PlannerCell, solution: int | None, strict: bool) -> PlanResult:
     cover = Cover(shape)
     if solution is not None:
         uniq = cover.unique(limit=solution)
