@@ -53,6 +53,8 @@ PROBE_CLEAR = 3.0       #: mm the fingertips start above the part's top when fee
 PROBE_DEPTH = 12.0      #: mm below the top the fingers may go looking for it
 PROBE_STEP = 4.0        #: mm per step towards the camera when the top face is not under the fingers
 TOUCH_TOL = 5.0         #: mm: a touch this close to the top's height is the top
+STEP_PX = 2.0           #: pixels: a boundary further than this from its corner-to-corner chord has a step in it
+FEEL_IN = 10.0          #: mm further in before feeling across the face, so the fingers are well on it
 MAX_STEP_IN = 72.0      #: mm: the furthest hand-move-down-close steps towards the camera
 MARKER = "green"        #: the colour of the hand marker (§4.5)
 FOLLOW_DT = 0.4         #: s between the two pictures head-follow differences (the thesis's ~2 Hz full frames, §8.7)
@@ -626,7 +628,7 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
 
 
 # --- the part ----------------------------------------------------------------------------
-def _top_edges(outline, corner_i: int, min_length: float) -> tuple[ImageEdge, ImageEdge] | None:
+def _top_edges(outline, corner_i: int, min_length: float, fit: float) -> tuple[ImageEdge, ImageEdge] | None:
     """The two edges at corner *corner_i*: to the nearest corner each way that is at least *min_length* off
     (noise on a small outline splits one straight edge at spurious corners)."""
     c = outline.corners.astype(float)
@@ -635,18 +637,66 @@ def _top_edges(outline, corner_i: int, min_length: float) -> tuple[ImageEdge, Im
         return None
     here = c[corner_i]
 
+    def off_line(a: np.ndarray, b: np.ndarray, q: np.ndarray) -> float:
+        d = b - a
+        n = float(np.hypot(*d))
+        return abs(float(d[0] * (q[1] - a[1]) - d[1] * (q[0] - a[0]))) / n if n > 0 else float(np.hypot(*(q - a)))
+
     def walk(step: int) -> tuple[float, float] | None:
-        for j in range(1, k):
+        """The next corner; past a too-near one only if it lies on the line (noise), not at a real step."""
+        j = 1
+        while j < k:
             q = c[(corner_i + step * j) % k]
             if float(np.hypot(*(q - here))) >= min_length:
                 return (float(q[0]), float(q[1]))
+            nxt = c[(corner_i + step * (j + 1)) % k]
+            if off_line(here, nxt, q) > 2.0:
+                return (float(q[0]), float(q[1]))      # a real corner: the edge is short, let the caller judge
+            j += 1
         return None
 
     before, after = walk(-1), walk(1)
     if before is None or after is None or before == after:
         return None
     start = (float(here[0]), float(here[1]))
-    return ImageEdge(start, before), ImageEdge(start, after)
+    return (ImageEdge(start, _fitted_end(outline, corner_i, -1, before, fit)),
+            ImageEdge(start, _fitted_end(outline, corner_i, 1, after, fit)))
+
+
+def _fitted_end(outline, corner_i: int, step: int, end: tuple[float, float], reach: float) -> tuple[float, float]:
+    """The edge's far end re-aimed along the line fitted to the boundary next to the corner.
+
+    The corner worm smooths over a small step in the outline (a cube behind the handle, half hidden),
+    so a corner-to-corner line can cut across two edges; the first stretch of boundary from the corner
+    belongs to one.
+    """
+    b = outline.boundary.astype(float)
+    n = len(b)
+    i0 = int(outline.corner_index[corner_i])
+    here = b[i0]
+    e = np.asarray(end, float)
+    chord = e - here
+    length = float(np.hypot(*chord))
+    if length <= 0:
+        return end
+    # the boundary between the two corners: straight (keep the chord, the better estimate) or stepped?
+    dev, pts = 0.0, []
+    for j in range(1, n):
+        q = b[(i0 + step * j) % n]
+        if float(np.hypot(*(q - e))) < 1.0:
+            break
+        dev = max(dev, abs(float(chord[0] * (q[1] - here[1]) - chord[1] * (q[0] - here[0]))) / length)
+        d = float(np.hypot(*(q - here)))
+        if 2.0 <= d <= reach:
+            pts.append(q)
+    if dev < STEP_PX or len(pts) < 4:
+        return end
+    vx, vy, _, _ = cv2.fitLine(np.asarray(pts + [here], np.float32), cv2.DIST_L2, 0, 0.01, 0.01).ravel()
+    u = np.array([vx, vy], float)
+    if float(u @ (np.asarray(end) - here)) < 0:
+        u = -u
+    q = here + u * length
+    return (float(q[0]), float(q[1]))
 
 
 @behaviour(
@@ -707,7 +757,7 @@ def find_part(ctx) -> PartView:
         if best is None:
             why = "no object below the hand"
             continue
-        pair = _top_edges(best, best_i, 0.35 * cube * s)
+        pair = _top_edges(best, best_i, 0.35 * cube * s, 0.6 * cube * s)
         if pair is None:
             why = "the object below the hand has no corners"
             continue
@@ -870,6 +920,42 @@ def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> float:
         gripper.wait()
 
 
+def _feel_across(ctx, top: float, across: np.ndarray) -> float | None:
+    """With the closed fingers over the top face, step each way along *across* until they come off it.
+
+    Returns how far the face's middle is from the start along *across* (mm), or None if the fingers
+    were not on the face to begin with.  The closed fingertips' footprint is FINGER_THICKNESS either side.
+    """
+    hand, gripper, _, _ = _devices(ctx, "hand-move-down-close")
+    gripper.close()
+    gripper.wait()
+    above = top + TIP_LENGTH / 2.0 + PROBE_CLEAR
+    start = np.asarray(hand.here().position[:2])
+    ends = []
+    try:
+        for sign in (1.0, -1.0):
+            n = 0
+            while n * PROBE_STEP <= 2.0 * ctx.cube:
+                z = _touch(ctx, top)
+                hand.move(0.0, 0.0, above - hand.here().position[2])
+                hand.wait()
+                if z < top + TIP_LENGTH / 2.0 - TOUCH_TOL:
+                    break
+                hand.move(*(sign * PROBE_STEP * across), 0.0)
+                hand.wait()
+                n += 1
+            if n == 0:
+                return None
+            ends.append(sign * ((n - 0.5) * PROBE_STEP + FINGER_THICKNESS))
+            back = start - np.asarray(hand.here().position[:2])
+            hand.move(float(back[0]), float(back[1]), 0.0)
+            hand.wait()
+    finally:
+        gripper.open()
+        gripper.wait()
+    return 0.5 * (ends[0] + ends[1])
+
+
 @behaviour(
     "hand-approach",
     objective="Move the hand close to the part's top edge: down h, servo to the approach point, rotate parallel "
@@ -935,10 +1021,18 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     # feel for the top: was the camera's edge the grasped cube's? (a cube behind it can hide it)
     stepped = hand_move_down_close(ctx, top, inward)
     if stepped > 0:
-        # the closed fingers' leading side met the top face's far edge within the last step
+        # The closed fingers' leading side met the top face's far edge within the last step.  The edge the
+        # camera took was another cube's, so its middle does not say where the face is sideways either:
+        # feel across the face for its sides.
         probe = np.asarray(hand.here().position[:2])
         edge_mid = probe + (TIP_WIDTH / 2.0 - PROBE_STEP / 2.0) * inward
-        hand.move(float(edge_mid[0] - probe[0] + 0.0), float(edge_mid[1] - probe[1]), 0.0)
+        hand.move(*(float(v) for v in (FEEL_IN * inward)), 0.0)
+        hand.wait()
+        side = _feel_across(ctx, top, ay)
+        if side is not None:
+            edge_mid = edge_mid + side * ay
+        back = edge_mid - np.asarray(hand.here().position[:2])
+        hand.move(float(back[0]), float(back[1]), 0.0)
         hand.wait()
     cx, cy = edge_mid + 0.5 * ctx.cube * inward
     return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
