@@ -10,6 +10,7 @@ picks up a cube the part really has on the table.
 """
 from __future__ import annotations
 
+import functools
 import glob
 import json
 import re
@@ -41,6 +42,12 @@ FINGER_GAPS = {"bench": 2, "cube": 2, "steps": 2}
 @pytest.fixture(scope="module")
 def cell():
     return load_planner_cell(default_cell_path())
+
+
+@functools.lru_cache(maxsize=None)
+def planned(name: str):
+    """The default cell's plan of a figure, made once per test session (the cube's search takes seconds)."""
+    return plan_figure(load_shape(ROOT / "plans" / "shapes" / f"{name}.shape"), load_planner_cell(default_cell_path()))
 
 
 def _rot(expr: str) -> np.ndarray:
@@ -108,7 +115,7 @@ def test_plan_checks_and_builds_its_target(name, acquire, cell, tmp_path):
     from somass.lang.check import check_text
 
     shape = load_shape(ROOT / "plans" / "shapes" / f"{name}.shape")
-    res = plan_figure(shape, cell)
+    res = planned(name)
     assert res.plan is not None, res.explain()
     text = emit(res.plan, acquire=acquire, source=f"plans/shapes/{name}.shape")
     assert check_text(text, f"{name}.txt") == []
@@ -126,7 +133,7 @@ def test_order_is_stable_and_grasps_clear(name, cell):
     """Replay the order: each part lowered vertically, supported, on top, fingers free or given a finger gap."""
     from somass.planner.room import room
 
-    res = plan_figure(load_shape(ROOT / "plans" / "shapes" / f"{name}.shape"), cell)
+    res = planned(name)
     assert res.plan.finger_gaps == FINGER_GAPS.get(name, 0)
     owner = {c: s.part for s in res.plan.steps for c in s.cells}
     pad = {s.part: s.pad for s in res.plan.steps}

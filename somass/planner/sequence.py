@@ -18,7 +18,11 @@ A part may be put next when, with the parts already placed:
 3. **its grasped cube is not lower** than the assembly's topmost cube;
 4. **a put grasp has clearance**: a top cube and a hand yaw such that the two
    finger positions beside that cube are free of placed parts (the part's own
-   cubes are excluded by the grasp itself, see :mod:`somass.planner.regrasp`).
+   cubes are excluded by the grasp itself, see :mod:`somass.planner.regrasp`);
+   or, with ``finger_gaps``, a finger may go beside a placed cube and padding
+   leaves a finger gap there — the parts "have adequate space between them
+   for the part acquiring operation" (§4.1.2) — and the order needing the
+   fewest finger gaps is taken.
 
 The search is depth first over parts, lowest first, with failed sets of
 placed parts remembered, so it is exhaustive and cheap (at most 2⁷ sets).
