@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 
+from somass.planner.padding import gaps_for
 from somass.planner.plan import Plan
 from somass.planner.regrasp import Hand
 
@@ -75,6 +76,11 @@ def emit(plan: Plan, acquire: str = "zpatget", source: str | None = None) -> str
         + (f" (image {plan.image} under the figure's symmetries)" if plan.image else "")
         + f", cell {cell.name}; acquisition by {acquire}.",
         TARGET_PREFIX + json.dumps(target_record(plan), sort_keys=True, separators=(",", ":")),
+    ]
+    if plan.finger_gaps:
+        L.append(f"; {plan.finger_gaps} finger gap(s): where a finger goes beside a placed cube the padding leaves "
+                 f"{gaps_for(cell.finger_gap, cell.gap)}*gap for the jaw to open (docs/planner.md); not patted.")
+    L += [
         ";",
         "CALL sinit()",
         ";",
