@@ -601,16 +601,23 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
     hand, _, _, _ = _devices(ctx, "hand-rotate-to-parallel")
     e = sv.plane_direction(servo.T, edge.vector)
     total = 0.0
+    gain = 1.0                 # measured turn per commanded degree: T is affine-accurate only, angles are not
+    last = None
     for _ in range(8):
         t = sv.plane_direction(servo.T, servo.tips.vector)
         dr = sv.line_angle(t, e)
+        if last is not None and abs(last[1]) > 1.0:
+            seen = last[0] - dr                       # how much the measured misalignment fell
+            gain = min(3.0, max(0.33, seen / last[1])) if seen * last[1] > 0 else gain
         if abs(dr) < 0.8:
             return total
+        dr_cmd = dr / gain
         if abs(total + dr) > 50.0:
             raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
                                                            "the part is turned further than ±45° or the edge is wrong")
-        dr = max(-15.0, min(15.0, 0.8 * dr))     # damped: the tip centroids jitter by a pixel as the tips turn
-        hand.rotate(dr)
+        cmd = max(-15.0, min(15.0, 0.8 * dr_cmd))   # damped: the tip centroids jitter by a pixel as the tips turn
+        last = (dr, cmd)
+        hand.rotate(cmd)
         tips = camera_track_tips(ctx, servo.tips, servo.threshold)
         if tips is None:
             hand.wait()
@@ -620,7 +627,7 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
             tips = servo.tips
         servo.tips = tips
         servo.rotations += 1
-        total += dr
+        total += cmd
     t = sv.plane_direction(servo.T, servo.tips.vector)
     if abs(sv.line_angle(t, e)) < 2.5:
         return total
