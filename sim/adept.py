@@ -232,6 +232,7 @@ class SweepEdge:
     def __init__(self, world: World):
         self.world = world
         self.length = world.edge_geometry.length
+        self.thickness = world.edge_geometry.thickness  #: mm along the push (zpatget allows for it)
 
     def lower(self) -> None:
         self.world.edge_down = True

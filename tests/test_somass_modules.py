@@ -176,6 +176,19 @@ def test_zput_drops_the_part_onto_its_support_at_the_place():
     assert c.devices.hand.here().position[2] == pytest.approx(m.SAFE_Z)
 
 
+def test_zput_refuses_to_let_go_on_top_of_something():
+    """A known put height (here 2 cubes) with a part already in the way: stopped high, the part is kept."""
+    c, ctx = _cell(2, (20.0, 10.0))
+    loc = c.locations["b4.get"]
+    m.zpatget(ctx, loc, *SWEEPS["b4"])
+    m.zget(ctx, loc)
+    b1 = c.locations["b1.get"]    # b1 still lies there: its top is 2 cubes up
+    put = b1 @ Transform.trans(0.0, 0.0, 0.0)
+    with pytest.raises(ModuleFailure, match="zput: the part was stopped .* above its place"):
+        m.zput(ctx, put)
+    assert c.world.held == "b4" and not [e for e in c.world.events if e.kind == "topple"]
+
+
 def test_zmanip_regrasps_through_the_table():
     """plan56's left (b5), read the V+ way: side put on the table, vertical pick-up of the same cube."""
     c, ctx = _cell(3, (30.0, 15.0))

@@ -171,7 +171,8 @@ def zmanip(ctx, table, g1, x1, y1, z1, g2, x2, y2, z2):
     params=(param("loc", "transform", "in", "the put-down: bN.put composed with the grasp rotation"),),
     assumptions=("the part is held in the right orientation",
                  "the place is surrounded by gaps large enough for the parts' tolerance"),
-    failures=("the hand is empty", "loc pitches the wrist (a put-down is vertical)"),
+    failures=("the hand is empty", "loc pitches the wrist (a put-down is vertical)",
+              "the part was stopped above its place (known height): something is in the way, it would topple"),
     section="§4.1.3, §7.2",
     family=_FAMILY,
 )
@@ -426,7 +427,7 @@ def _approach_dir(loc: Transform) -> tuple[float, float, float]:
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-def _place(ctx, name: str, tool: Transform) -> float:
+def _place(ctx, name: str, tool: Transform, max_stop: float | None = None) -> float:
     """Bring the held part to *tool* (force limited), let go; returns how high it was stopped."""
     arm, gripper, _ = _devices(ctx, name)
     a = _approach_dir(tool)
@@ -440,6 +441,10 @@ def _place(ctx, name: str, tool: Transform) -> float:
     # Where the support is, the module does not know (drop mode, docs/module-arguments.md):
     # it comes down at PUT_SPEED until the force-limited z axis is stopped.
     stopped = _descend(arm, tool, PUT_SPEED, None)
+    if max_stop is not None and stopped > max_stop:
+        _up(arm)
+        raise ModuleFailure(name, f"the part was stopped {stopped:.1f} mm above its place: something is in the "
+                                  "way, and released there it would topple")
     gripper.open()
     gripper.wait()
     if side:
@@ -488,5 +493,7 @@ def _zput(ctx, loc):
     tool = _tool(ctx, loc)
     if abs(_approach_dir(tool)[2]) < 0.99:
         raise ModuleFailure("zput", "a put-down is vertical: loc must not pitch the wrist")
-    _place(ctx, "zput", tool)
+    # Where the put height is known (zjustz, or zpcalc's row.height), a part stopped well
+    # above it has met something that should not be there: the force-limited z axis says so.
+    _place(ctx, "zput", tool, ctx.cube / 3.0 if loc.position[2] > 0 else None)
     return None
