@@ -270,7 +270,8 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
               help="The cell file (default: plans/cells/default.toml).")
 @click.option("--seed", type=int, default=0, show_default=True, help="The run's seed (disturbances, errors, noise).")
 @click.option("--shape", "shape", type=click.Path(dir_okay=False), default=None,
-              help="Score against this figure instead of the plan's somass-target header.")
+              help="Score against this figure (a .shape file, or a bundled figure's name such as chair) "
+                   "instead of the plan's somass-target header.")
 @click.option("--json", "as_json", is_flag=True, help="Make the last line of stdout a JSON summary.")
 @click.option("--trace", "trace", type=click.Path(dir_okay=False), default=None,
               help="Write one JSONL record per module call.")

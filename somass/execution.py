@@ -105,6 +105,21 @@ def resolve_plan(name: str, cwd: Path | None = None) -> Path | None:
     return None
 
 
+def resolve_shape(name: str) -> str:
+    """*name* as a path, else a bundled figure (``chair`` → ``plans/shapes/chair.shape``)."""
+    from somass.lang.locate import bundled_plans_dir, plans_dir
+
+    if Path(name).is_file():
+        return name
+    for root in (plans_dir(), bundled_plans_dir()):
+        if root is None:
+            continue
+        for cand in (root / "shapes" / name, root / "shapes" / f"{name}.shape"):
+            if cand.is_file():
+                return str(cand)
+    return name
+
+
 @dataclass
 class Execution:
     """What running a plan did: the executed lines, the trace, the failure if any, the times."""
@@ -201,7 +216,7 @@ def run_plan_file(plan: str, open_session: Callable[..., Any], *, cell: str | No
         from somass.planner.shape import ShapeError, load_shape
 
         try:
-            shape_cells = load_shape(shape).cells
+            shape_cells = load_shape(resolve_shape(shape)).cells
         except ShapeError as exc:
             raise RunError(str(exc)) from None
     if trace:
