@@ -196,7 +196,6 @@ SETTLE = 6.0           #: mm, the end of a sweep, done slowly
 SETTLE_SPEED = 30.0    #: mm/s (a part pushed at this speed slides on 0.1 mm)
 SWEEP_START_AGAIN = 12.0  #: mm, where the sweeps of the second round start
 ROUNDS = 2             #: the four sweeps are made twice: the first squares the part up, the second places it
-OVERSHOOT = 0.0        #: mm the first sweep of a pass goes past its face (see _zpatget)
 BACK_OFF = 60.0        #: mm the hand withdraws along its own axis after a release on the regrasp table
 WIDTH_TOL = 2.5        #: mm, how far the closed jaw may read from the nominal cube and still hold one
 
@@ -359,10 +358,6 @@ def _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
         for face, side in ((lo, -1.0), (hi, 1.0)):
             stop = face + side * thick / 2.0
             begin = stop + side * start_off
-            if side < 0:
-                # The first sweep of a pass pushes on past the face, so the second has a
-                # long push to make, long enough to square the part against the edge.
-                stop += OVERSHOOT
             p0 = (gx + begin * n[0] + mid * m[0], gy + begin * n[1] + mid * m[1])
             p1 = (gx + stop * n[0] + mid * m[0], gy + stop * n[1] + mid * m[1])
             here = arm.here()
