@@ -20,10 +20,10 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_cube_plans_checks_and_verifies(tmp_path):
     r = CliRunner()
     plan = tmp_path / "cube.txt"
-    # --solution 1: the cube's plan comes from unique cover 1 (image 3); this skips the other covers' search
+    # --solution 1: the cube's plan comes from unique cover 1 (image 11); this skips the other covers' search
     p = r.invoke(cli, ["plan", str(ROOT / "plans/shapes/cube.shape"), "--solution", "1", "-o", str(plan)])
     assert p.exit_code == 0, p.output
-    assert "2 finger gap(s)" in p.output
+    assert "1 finger gap(s)" in p.output
     text = plan.read_text()
     header = json.loads(next(l for l in text.splitlines() if l.startswith(TARGET_PREFIX))[len(TARGET_PREFIX):])
     assert max(max(v) for v in header["pads"].values()) >= 13     # a finger gap: 13 gaps of 2 mm

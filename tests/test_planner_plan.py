@@ -36,7 +36,7 @@ BUILDABLE = ["bathtub", "bench", "chair", "cube", "pyramid", "sofa", "steps", "t
 #: are declined (the cube too, after all its covers: see test_cube_cover_1_strictly_declined).
 STRICTLY_DECLINED = ["bench", "steps"]
 #: Figures whose plans need finger gaps, and how many (from the planner; the replay below checks each gap).
-FINGER_GAPS = {"bench": 2, "cube": 2, "steps": 2}
+FINGER_GAPS = {"bench": 2, "cube": 1, "steps": 2}
 
 
 @pytest.fixture(scope="module")

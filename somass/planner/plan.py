@@ -164,20 +164,34 @@ def _search(shape: Shape, cell: PlannerCell, solution: int | None, strict: bool)
     for k, masks in candidates:
         images = [masks]
         first = True
+        best: Plan | None = None
         i = 0
         while i < len(images):
             sol = cover.solution(images[i])
             cells_of = {part_of[p.piece]: p.cells for p in sol.placements}
             tried += 1
             plan, why = plan_cover(shape, cell, cells_of, k, i, strict)
-            if plan is not None:
+            if plan is not None and strict:
                 return PlanResult(plan, tried, dict(tally))
-            tally[why] += 1
+            if plan is not None:
+                # With finger gaps, the rest of this cover's images may need fewer (or spread the
+                # assembly less): the best of the orbit is kept (at most 48 covers more).
+                if best is None or _spread(plan) < _spread(best):
+                    best = plan
+            else:
+                tally[why] += 1
             if first:  # only now pay for the orbit: most figures build from the cover as listed
                 images = cover.orbit(masks)
                 first = False
             i += 1
+        if best is not None:
+            return PlanResult(best, tried, dict(tally))
     return PlanResult(None, tried, dict(tally))
+
+
+def _spread(plan: Plan) -> tuple[int, int]:
+    """How a plan with finger gaps is ranked: fewest finger gaps, then the smallest largest pad."""
+    return plan.finger_gaps, max(max(s.pad) for s in plan.steps)
 
 
 def _lazily(cover: Cover):
