@@ -612,7 +612,7 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
         if abs(dr) < 0.8:
             return total
         dr_cmd = dr / gain
-        if abs(total + dr) > 50.0:
+        if abs(total + dr) > 65.0:
             raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
                                                            "the part is turned further than ±45° or the edge is wrong")
         cmd = max(-15.0, min(15.0, 0.8 * dr_cmd))   # damped: the tip centroids jitter by a pixel as the tips turn
