@@ -61,7 +61,8 @@ FOLLOW_DT = 0.4         #: s between the two pictures head-follow differences (t
 FOLLOW_WAIT = 4.0       #: s head-follow waits for the hand to show moving before it gives up
 MIN_MOTION = 40         #: changed pixels that count as the hand having moved
 FACE_TRIAL = 30.0       #: degrees: hand-face-camera's trial turns either way
-FACE_MAX = 70.0         #: degrees: the most it turns the hand
+FACE_MAX = 45.0         #: degrees: the most it turns the hand
+FACE_GOOD = 0.8         #: no turn when the span is already this share of the head-on span
 FACE_MIN = 8.0          #: degrees: a smaller turn is not worth making
 TRACK_DT = 0.08         #: s per fingertip-tracking cycle (12.5 Hz for small windows, §6.9)
 PX_PER_DEG = 16.0       #: the head's empirical gain: image pixels per degree of pan or tilt (§7.3)
@@ -820,8 +821,8 @@ def hand_face_camera(ctx) -> float:
     a, b = np.linalg.lstsq(A, np.asarray(spans), rcond=None)[0]
     best = math.degrees(math.atan2(b, a)) if a > 0 else phis[int(np.argmax(spans))]
     best = max(-FACE_MAX, min(FACE_MAX, best))
-    if abs(best) < FACE_MIN:
-        best = 0.0
+    if abs(best) < FACE_MIN or spans[0] >= FACE_GOOD * max(float(np.hypot(a, b)), max(spans)):
+        best = 0.0             # already nearly head-on (or the view is steep and the span says little)
     hand.rotate(best - at)
     hand.wait()
     return best
