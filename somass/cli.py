@@ -421,7 +421,8 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
     try:
         make = _reach_trials(cell, seed, max_rotation)
     except CellError as exc:
-        click.echo(f"error: {exc}", err=True)
+        msg = str(exc)
+        click.echo(msg if "error:" in msg else f"error: {msg}", err=True)
         raise SystemExit(EXIT_BAD_INPUT)
 
     def progress(items):
