@@ -642,11 +642,6 @@ class World:
                 self._awake.update(pusher.close)
         return bool(moving)
 
-    def _close_to(self, pusher: _Pusher) -> list[str]:
-        b = pusher.body
-        self._gap(b.position.x, b.position.y, b.angle, pusher.dims, pusher.shape.filter.mask)
-        return self._close
-
     def at_rest(self, name: str) -> bool:
         body = self._bodies.get(name)
         if body is None:
