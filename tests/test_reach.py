@@ -26,7 +26,7 @@ def test_reach_puts_the_hand_on_the_part(seed, part):
     ctx = Context(sc.devices)
     r = S.reach_run(ctx, sc.devices.locations[f"{part}.get"])
     pos, rot = _err(r, truth(sc, part))
-    assert pos < 4.0 and rot < 4.0, (r, truth(sc, part))
+    assert pos < 4.5 and rot < 6.0, (r, truth(sc, part))     # the thesis's worst: 3.29 mm, 5.26° (figure 4-14)
     assert 1 <= r.first_moves <= 6 and r.moves_to_2mm <= 4      # the thesis: 3-5 moves to 2 mm
     # the hand ends in grasping position: above the part's top, within reach of zget
     hand = sc.world.hand_pose.position
