@@ -105,3 +105,29 @@ def test_reach_is_deterministic():
         sc, _ = trial(None, 41, "b1")
         out.append(S.reach_run(Context(sc.devices), sc.devices.locations["b1.get"]))
     assert out[0] == out[1]
+
+
+@pytest.mark.parametrize("start", [(18.0, -12.0), (-15.0, 20.0), (25.0, 5.0)])
+def test_hand_move_above_converges_from_random_starts(start):
+    """Equations 4.1-4.5 on the cell: from T₁ (the fingertip vector), back to an image point in a few moves."""
+    from somass.modules import single_servo as sv
+
+    sc, _ = trial(None, 51, "b3")
+    ctx = Context(sc.devices)
+    hand = sc.devices.hand
+    S.meeting(ctx)
+    hand.speed = S.SPEED
+    S.head_follow_hand_to(ctx, sc.devices.locations["b3.get"])
+    servo = S.Servo(S.find_hand(ctx))
+    S._settle_tips(ctx, servo)
+    m0 = servo.tips.mid
+    S.hand_move_track(ctx, (0.0, 0.0, -S.H), servo)
+    span = sc.devices.gripper.width + S.FINGER_THICKNESS
+    el = sv.elevation(servo.tips.vector, span, servo.tips.mid - m0, S.H)
+    servo.T = sv.first_estimate(servo.tips.vector, span, sv.Elevation(el.scale, max(el.sin, 0.25), el.cos),
+                                hand.here().yaw)
+    goal_px, goal_true = servo.tips.mid, np.asarray(sc.world.hand_pose.position[:2])
+    S.hand_move_track(ctx, (*start, 0.0), servo)                 # a random start, ~20-25 mm away
+    moves = S.hand_move_above(ctx, goal_px, servo)
+    assert moves <= 6
+    assert np.linalg.norm(np.asarray(sc.world.hand_pose.position[:2]) - goal_true) < 2.0
