@@ -857,7 +857,7 @@ def meeting(ctx) -> np.ndarray:
     objective="Move the hand to above p while the camera follows it, then aim the camera at the part below the hand.",
     params=(param("p", "transform", "in", "the part's nominal location"),),
     assumptions=("the camera sees the hand at the start (meeting)",),
-    uses=("find-hand-marker", "hand-move-to", "head-follow", "head-look-down"),
+    uses=("find-hand-marker", "hand-move-to", "head-follow", "head-look-down", "hand-face-camera"),
     failures=("lost the moving hand", "no hand marker in view"),
     section="§4.5, §7.3, appendix A", family=_FAMILY,
 )
@@ -869,6 +869,7 @@ def head_follow_hand_to(ctx, p: Transform) -> None:
     head_follow(ctx)
     hand.wait()
     head_look_down(ctx)
+    hand_face_camera(ctx)      # ours: the RTX stays put, so far to the side the fingers are seen obliquely
 
 
 def _touch(ctx, top: float) -> float:
@@ -1055,7 +1056,6 @@ def reach_run(ctx, p: Transform) -> ReachResult:
         meeting(ctx)
         hand.speed = SPEED
         head_follow_hand_to(ctx, p)
-        hand_face_camera(ctx)
         view = find_part(ctx)
         result = hand_approach(ctx, view)
     finally:
@@ -1072,7 +1072,7 @@ def reach_run(ctx, p: Transform) -> ReachResult:
                  "the camera can see the hand at the meeting place",
                  "the part stands out from the dark table",
                  "the camera looks at the fingers roughly head-on, from the hand's −x side (§4.4)"),
-    uses=("meeting", "head-follow-hand-to", "hand-face-camera", "find-part", "hand-approach"),
+    uses=("meeting", "head-follow-hand-to", "find-part", "hand-approach"),
     failures=("meeting: the camera cannot see the hand marker",
               "find-part: no good edge below the hand in 3 tries",
               "find-part: low contrast",
