@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 
@@ -65,10 +66,47 @@ def signed_area(boundary: np.ndarray) -> float:
 
 
 def attributes(boundary: np.ndarray) -> Attributes:
-    """The §8.4 attributes of the closed boundary list *boundary* (N×2, x, y)."""
+    """The §8.4 attributes of the closed boundary list *boundary* (N×2, x, y).
+
+    The region's moments come from ``cv2.moments`` on the polygon: for integer
+    points they are the same Green's-theorem sums as the shoelace (8.13), done
+    in C; the thesis's point moments (8.15–8.16) stay one numpy product.
+    """
     b = np.asarray(boundary)
     if b.ndim != 2 or b.shape[1] != 2 or b.shape[0] == 0:
         raise ValueError(f"a boundary is an N×2 list of points, not shape {b.shape}")
+    if b.dtype == np.int32 and b.shape[0] > 1 and b.flags.c_contiguous:
+        return _attributes_int(b)
+    return _attributes_float(b)
+
+
+def _attributes_int(b: np.ndarray) -> Attributes:
+    """:func:`attributes` for the tracer's int32 lists: the same numbers with a third of the numpy calls.
+
+    For integer points every sum of the shoelace and Green's theorem is an
+    exact integer in float64, so ``cv2.moments``'s ``m00``, ``6·m10`` and
+    ``6·m01`` recover the very sums the float path forms, and the centroid is
+    divided out in the same order (bit-identical results).
+    """
+    n = b.shape[0]
+    mo = cv2.moments(b)
+    A2 = 2.0 * mo["m00"]                    # |twice the signed area| (8.13), exact
+    sx, sy = cv2.sumElems(b.reshape(n, 1, 2))[:2]   # exact integer sums, so the mean is numpy's to the bit
+    xm, ym = sx / n, sy / n
+    if A2 > 1e-9:                           # region centroid by Green's theorem
+        cx = round(6.0 * mo["m10"]) / (3.0 * A2)
+        cy = round(6.0 * mo["m01"]) / (3.0 * A2)
+    else:
+        cx, cy = xm, ym
+    d = np.concatenate((b[1:], b[:1]))
+    d -= b
+    length = float(np.sqrt(np.einsum("ij,ij->i", d, d)).sum())
+    dp = b - np.array((xm, ym))             # (8.16): (x0 − x)^i (y0 − y)^j, squared, so the sign is moot
+    M = (dp.T @ dp).tolist()
+    return _finish(n, 0.5 * A2, (cx, cy), (xm, ym), length, M[0][0], M[1][1], M[0][1], cv2.boundingRect(b))
+
+
+def _attributes_float(b: np.ndarray) -> Attributes:
     n = b.shape[0]
     p = b.astype(np.float64)
     q = np.empty_like(p)                    # the next point of each, closing the curve
@@ -89,7 +127,16 @@ def attributes(boundary: np.ndarray) -> Attributes:
     length = float(np.sqrt(np.einsum("ij,ij->i", d, d)).sum())
     dp = mean - p                           # (8.16): (x0 − x)^i (y0 − y)^j
     M = dp.T @ dp
-    m20, m02, m11 = float(M[0, 0]), float(M[1, 1]), float(M[0, 1])
+    lo = b.min(axis=0)
+    hi = b.max(axis=0)
+    x0, y0 = int(lo[0]), int(lo[1])
+    return _finish(n, area, (cx, cy), (xm, ym), length, float(M[0, 0]), float(M[1, 1]), float(M[0, 1]),
+                   (x0, y0, int(hi[0]) - x0 + 1, int(hi[1]) - y0 + 1))
+
+
+def _finish(n: int, area: float, centroid: tuple[float, float], bcentroid: tuple[float, float], length: float,
+            m20: float, m02: float, m11: float, bbox: tuple[int, int, int, int]) -> Attributes:
+    """Orientation (8.17) and eccentricities (8.18) from the point moments, and the record."""
     theta = 0.5 * math.degrees(math.atan2(2.0 * m11, m20 - m02))
     if theta <= -90.0:
         theta += 180.0
@@ -97,12 +144,8 @@ def attributes(boundary: np.ndarray) -> Attributes:
     l1, l2 = 0.5 * (m20 + m02 + disc), 0.5 * (m20 + m02 - disc)
     ecc = math.sqrt(max(0.0, 1.0 - l2 / l1)) if l1 > 0 else 0.0
     ecc_t = ((m20 - m02) ** 2 + 4.0 * m11 * m11) / area if area > 0 else math.inf
-    lo = b.min(axis=0)
-    hi = b.max(axis=0)
-    x0, y0 = int(lo[0]), int(lo[1])
     return Attributes(
-        centroid=(cx, cy), boundary_centroid=(xm, ym), area=area, perimeter=n,
+        centroid=centroid, boundary_centroid=bcentroid, area=area, perimeter=n,
         length=float(length), compactness=(n * n / area) if area > 0 else math.inf,
-        orientation_deg=theta, eccentricity=ecc, eccentricity_thesis=ecc_t,
-        bbox=(x0, y0, int(hi[0]) - x0 + 1, int(hi[1]) - y0 + 1),
+        orientation_deg=theta, eccentricity=ecc, eccentricity_thesis=ecc_t, bbox=bbox,
     )

@@ -68,7 +68,10 @@ def curvature(boundary: np.ndarray, w: int = W_DEFAULT) -> np.ndarray:
     n = p.shape[0]
     if n == 0:
         return np.zeros(0)
-    ext = p.take(np.arange(-w, n + w) % n, axis=0)       # the list wrapped by w at each end
+    if n >= w:                                            # the list wrapped by w at each end
+        ext = np.concatenate((p[n - w:], p, p[:w]))
+    else:
+        ext = p.take(np.arange(-w, n + w) % n, axis=0)
     d = ext[2 * w:] + ext[:n] - 2.0 * p
     return np.sqrt(np.einsum("ij,ij->i", d, d))
 
@@ -95,25 +98,29 @@ def corner(boundary: np.ndarray, w: int = W_DEFAULT, a: float = A_DEFAULT,
     if n < 2 * w + 1:
         return np.zeros(0, dtype=np.int64)
     D = curvature(b, w)
-    sharp = _sharp(D, a, w)
     if math.isinf(t) and math.isinf(e):
-        return sharp
+        return _sharp(D, a, w)
     return _sequential(b, D, w, a, t, e)
 
 
 def _sharp(D: np.ndarray, a: float, w: int) -> np.ndarray:
-    """Local maxima of D over each run where D > a (figure 8-7), on a cyclic list."""
+    """Local maxima of D over each run where D > a (figure 8-7), on a cyclic list.
+
+    The runs come from the transitions of ``D > a`` (one vectorised
+    comparison); each run's maximum is the first largest D in it.
+    """
     above = D > a
-    if not above.any():
-        return np.zeros(0, dtype=np.int64)
     n = D.size
-    if above.all():
-        return np.array([int(np.argmax(D))])
-    prev = np.concatenate((above[-1:], above[:-1]))
-    starts = np.flatnonzero(above > prev).tolist()      # D rises above a here
-    ends = np.flatnonzero(above < prev).tolist()        # … and is back at or below a here
-    if ends[0] < starts[0]:                             # the first run wraps round the end
-        ends = ends[1:] + [ends[0] + n]
+    t = (np.flatnonzero(above[1:] != above[:-1]) + 1).tolist()
+    first = bool(above[0])
+    if first != bool(above[-1]):
+        t.insert(0, 0)                                  # a run starts or ends at the wrap
+    if not t:
+        return np.array([int(np.argmax(D))]) if first else np.zeros(0, dtype=np.int64)
+    if bool(above[t[0]]):                               # D rises above a at t[0]
+        starts, ends = t[0::2], t[1::2]
+    else:                                               # the first run wraps round the end
+        starts, ends = t[1::2], t[2::2] + [t[0] + n]
     peaks = []
     for st, en in zip(starts, ends):
         if en <= n:
@@ -122,18 +129,18 @@ def _sharp(D: np.ndarray, a: float, w: int) -> np.ndarray:
             seg = np.concatenate((D[st:], D[:en - n]))
             peaks.append((st + int(seg.argmax())) % n)
     peaks.sort()
-    return _merge(np.asarray(peaks, dtype=np.int64), D, max(1, w // 2))
+    return _merge(peaks, D, max(1, w // 2))
 
 
-def _merge(idx: np.ndarray, D: np.ndarray, gap: int) -> np.ndarray:
+def _merge(idx, D: np.ndarray, gap: int) -> np.ndarray:
     """Keep one corner (the larger D) of any two within *gap* points: noise splits one corner's run in two."""
-    if idx.size < 2:
-        return idx
+    keep = [int(i) for i in idx]
+    if len(keep) < 2:
+        return np.asarray(keep, dtype=np.int64)
     n = D.size
-    gaps = np.diff(np.append(idx, idx[0] + n))
-    if gaps.min() > gap:
-        return idx
-    keep = list(idx.tolist())
+    ring = keep + [keep[0] + n]
+    if min(ring[i + 1] - ring[i] for i in range(len(keep))) > gap:
+        return np.asarray(keep, dtype=np.int64)
     changed = True
     while changed and len(keep) > 1:
         changed = False
@@ -196,5 +203,6 @@ def edges(boundary: np.ndarray, corner_idx: np.ndarray) -> list[Edge]:
     if len(idx) < 2:
         return []
     pts = [(int(x), int(y)) for x, y in np.asarray(boundary)[idx].tolist()]
-    nxt = list(range(1, len(idx))) + [0]
-    return [Edge(pts[k], pts[m], idx[k], idx[m]) for k, m in enumerate(nxt)]
+    nxt = pts[1:] + pts[:1]
+    inx = idx[1:] + idx[:1]
+    return [Edge(s, f, i, j) for s, f, i, j in zip(pts, nxt, idx, inx)]

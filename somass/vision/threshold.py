@@ -53,36 +53,33 @@ def valley(hist: np.ndarray, passes: int = 8, depth: float = 0.5, floor: float =
     Returns:
         a :class:`Valley`; ``valley(...).threshold`` is the threshold.
     """
-    s = smooth(hist, passes)
-    n = s.size
-    peak = int(np.argmax(s))
-    top = float(s[peak])
+    # The search is a short walk along 256 numbers: plain Python on a list beats a dozen numpy calls.
+    s = smooth(hist, passes).tolist()
+    n = len(s)
+    top = max(s)
+    peak = s.index(top)                     # the first highest bin, as numpy's argmax
     if top <= 0:
         raise ValueError("empty histogram")
     # The spread of the background from its right half-width (the shadow is on the left).
-    below_half = np.nonzero(s[peak:] < 0.5 * top)[0]
-    half = int(below_half[0]) if below_half.size else n - 1 - peak
+    hh = 0.5 * top
+    half = next((j - peak for j in range(peak, n) if s[j] < hh), n - 1 - peak)
     spread = max(half / 1.1774, 0.5)
     lo = floor * top
+    dt = depth * top
     # Walk right from the peak to the first deep local minimum or to the floor.
-    right = s[peak:]
-    rising = np.nonzero((right[1:] > right[:-1]) & (right[:-1] < depth * top))[0]
-    ended = np.nonzero(right <= lo)[0]
-    cand = []
-    if rising.size:
-        cand.append(int(rising[0]))
-    if ended.size:
-        cand.append(int(ended[0]))
-    if not cand:
+    tail = -1
+    for i in range(peak, n):
+        v = s[i]
+        if v <= lo or (i + 1 < n and s[i + 1] > v and v < dt):
+            tail = i
+            break
+    if tail < 0:
         t = n - 2 - peak
         return Valley(threshold=peak + max(t, 0), peak=peak, spread=spread, tail=n - 1)
-    j = min(cand)
-    tail = peak + j
     t = tail
     if s[tail] <= lo:
         # A flat, empty valley: go to its middle, bounded by max_gap·spread.
-        after = np.nonzero(s[tail:] > lo)[0]
-        end = tail + int(after[0]) if after.size else n - 1
+        end = next((i for i in range(tail, n) if s[i] > lo), n - 1)
         t = min((tail + end) // 2, tail + int(round(max_gap * spread)))
     return Valley(threshold=int(min(t, n - 2)), peak=peak, spread=float(spread), tail=int(tail))
 
