@@ -23,17 +23,18 @@ the picture-level routines are in :mod:`somass.vision`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
-import cv2
 import numpy as np
 
 from somass.lang.values import Transform
 from somass.modules import single_motion as _mo
 from somass.modules import single_servo as sv
+from somass.modules.single_views import (ImageEdge, PartView, ReachResult, Servo, Tips, top_edges, track_window,
+                                        white, without_fingers)
 from somass.registry import ModuleFailure, behaviour, param
-from somass.vision.blobs import Blob, find_blobs
-from somass.vision.fingertips import find_tip, tip_threshold, track_fingertips
+from somass.vision.blobs import find_blobs
+from somass.vision.fingertips import find_tip, track_fingertips
 from somass.vision.marker import find_hand_marker as _marker_blob
 from somass.vision.motion import changed, find_moving as _find_moving, subtract_pictures
 from somass.vision.pipeline import analyse, grey
@@ -53,7 +54,6 @@ PROBE_CLEAR = 3.0       #: mm the fingertips start above the part's top when fee
 PROBE_DEPTH = 12.0      #: mm below the top the fingers may go looking for it
 PROBE_STEP = 4.0        #: mm per step towards the camera when the top face is not under the fingers
 TOUCH_TOL = 5.0         #: mm: a touch this close to the top's height is the top
-STEP_PX = 2.0           #: pixels: a boundary further than this from its corner-to-corner chord has a step in it
 FEEL_IN = 10.0          #: mm further in before feeling across the face, so the fingers are well on it
 MAX_STEP_IN = 72.0      #: mm: the furthest hand-move-down-close steps towards the camera
 MARKER = "green"        #: the colour of the hand marker (§4.5)
@@ -74,7 +74,6 @@ MAX_TRAVEL = 75.0       #: mm: hand-move-above never goes further than this (the
 MIN_TIP_AREA = 6        #: pixels: a smaller white blob is not a fingertip one can track (§4.7)
 MIN_TIP_SPAN = 30.0     #: pixels between the fingertips below which they are "too small in the image" (§4.7)
 MIN_ELEVATION = 12.0    #: degrees: a camera lower than this sees the approach plane nearly edge-on (§4.7)
-WHITE_CHROMA = 28       #: a colourless pixel's channels differ by less than this (grey levels)
 MIN_CONTRAST = 25       #: grey levels between the cloth and the part below which thresholding fails (§4.7)
 #: The meeting place in the hand's coordinates when the cell names none (the default cell's hand home,
 #: where the RTX's "home" aims; §4.8: "a predetermined position ... represented in the two robots").
@@ -82,94 +81,6 @@ MEETING = Transform.xyz_rz(0.0, 300.0, 300.0, 0.0)
 
 
 # --- what the modules pass each other ------------------------------------------
-@dataclass(frozen=True)
-class Tips:
-    """The two fingertips in the image: left and right by image x (pixels)."""
-
-    left: Blob
-    right: Blob
-
-    @property
-    def mid(self) -> np.ndarray:
-        """The image of the tool point (the midpoint between the fingertips, §7.3)."""
-        return 0.5 * (np.asarray(self.left.centroid) + np.asarray(self.right.centroid))
-
-    @property
-    def vector(self) -> np.ndarray:
-        return np.asarray(self.right.centroid) - np.asarray(self.left.centroid)
-
-    @property
-    def span(self) -> float:
-        return float(np.linalg.norm(self.vector))
-
-
-@dataclass(frozen=True)
-class ImageEdge:
-    """A straight edge of the part's outline in the image (pixels)."""
-
-    start: tuple[float, float]
-    end: tuple[float, float]
-
-    @property
-    def vector(self) -> np.ndarray:
-        return np.asarray(self.end, float) - np.asarray(self.start, float)
-
-    @property
-    def midpoint(self) -> np.ndarray:
-        return 0.5 * (np.asarray(self.start, float) + np.asarray(self.end, float))
-
-    @property
-    def length(self) -> float:
-        return float(np.linalg.norm(self.vector))
-
-
-@dataclass(frozen=True)
-class PartView:
-    """What ``find-part`` saw: the top corner of the part below the hand and its two edges there.
-
-    ``edge`` is the one most parallel to the fingertips in the image (appendix
-    A); ``other`` is kept so that ``hand-approach`` can choose again once it
-    has estimated the image map T (the ±40° extension of §4.8).
-    """
-
-    corner: tuple[float, float]
-    edge: ImageEdge
-    other: ImageEdge | None
-    tips: Tips
-    threshold: int
-
-
-@dataclass
-class Servo:
-    """The state ``hand-approach`` carries between its steps, and what it counted."""
-
-    tips: Tips
-    T: np.ndarray | None = None
-    moves: int = 0                      #: hand-move-above moves in all
-    first_moves: int = 0                #: moves of the first hand-move-above
-    moves_to_2mm: int = 0               #: moves until the estimated error was under 2 mm (§4.7)
-    rotations: int = 0
-    recoveries: int = 0                 #: fingertip tracks lost and found again (hand-move-track-improve)
-    threshold: int = 0                  #: the fingertip threshold in use
-    log: list[str] = field(default_factory=list)
-
-
-@dataclass(frozen=True)
-class ReachResult:
-    """What ``reach`` found: where the part's grasped cube is, and how many moves it took."""
-
-    x: float
-    y: float
-    yaw: float
-    moves: int
-    first_moves: int
-    moves_to_2mm: int
-    rotations: int
-    recoveries: int
-    elevation: float                    #: degrees, the camera's elevation as the module estimated it
-    edge: str                           #: which top edge was used: "fingertips" or "map" (changed by T)
-
-
 # --- small helpers on the devices ------------------------------------------------
 def _devices(ctx, module: str):
     c = ctx.cell
@@ -180,17 +91,6 @@ def _devices(ctx, module: str):
 
 def _grey_frame(camera, window=None) -> np.ndarray:
     return grey(camera.grab(window))
-
-
-def white(bgr: np.ndarray) -> np.ndarray:
-    """The grey level where a pixel is colourless, 0 elsewhere: white paint, not wood (§4.3, §4.6).
-
-    "The fingertips are painted white" while the wood is reddish; a bright
-    wooden face near a fingertip would otherwise capture its tracking window.
-    """
-    b, g, r = (bgr[..., i].astype(np.int16) for i in range(3))
-    chroma = np.maximum(np.maximum(b, g), r) - np.minimum(np.minimum(b, g), r)
-    return np.where(chroma < WHITE_CHROMA, grey(bgr), 0).astype(np.uint8)
 
 
 def _white_frame(camera, window=None) -> np.ndarray:
@@ -328,33 +228,9 @@ def _hand_pictures(ctx) -> tuple[Tips, np.ndarray, np.ndarray]:
     return tips, grey(closed), grey(opened)
 
 
-def _without_fingers(tips: Tips, closed: np.ndarray, opened: np.ndarray) -> np.ndarray:
-    """The picture with the fingers open, where the open fingers are replaced by what the closed-finger
-    picture shows there: neither finger hides the part (a steep view puts them over it, §4.7)."""
-    moved = changed(subtract_pictures(closed, opened), 12, 1)
-    moved = cv2.dilate(moved, np.ones((5, 5), np.uint8))
-    n, labels = cv2.connectedComponents(moved, connectivity=8)
-    out = opened.copy()
-    for b in (tips.left, tips.right):
-        x, y = (int(round(v)) for v in b.centroid)
-        if 0 <= y < labels.shape[0] and 0 <= x < labels.shape[1] and labels[y, x] > 0:
-            region = labels == labels[y, x]
-            out[region] = closed[region]
-    return out
-
-
-def _track_window(tips: Tips, frame: tuple[int, int]) -> tuple[int, int, int, int]:
-    xs = [b.bbox[0] for b in (tips.left, tips.right)] + [b.bbox[0] + b.bbox[2] for b in (tips.left, tips.right)]
-    ys = [b.bbox[1] for b in (tips.left, tips.right)] + [b.bbox[1] + b.bbox[3] for b in (tips.left, tips.right)]
-    m = max(24, max(tips.left.bbox[2], tips.left.bbox[3], tips.right.bbox[2], tips.right.bbox[3]))
-    x0, y0 = max(0, int(min(xs)) - m), max(0, int(min(ys)) - m)
-    x1, y1 = min(frame[0], int(max(xs)) + m), min(frame[1], int(max(ys)) + m)
-    return (x0, y0, max(1, x1 - x0), max(1, y1 - y0))
-
-
 def _track_once(cam, tips: Tips, threshold: int) -> Tips | None:
     size = _size(cam)
-    win = _track_window(tips, size)
+    win = track_window(tips, size)
     full = _embed(cam, win, _white_frame(cam, win))
     box = tuple(int(max(24, 2.5 * max(b.bbox[2], b.bbox[3]))) for b in (tips.left,))
     found = track_fingertips(full, (tips.left, tips.right), threshold, size=(box[0], box[0]), min_similarity=0.2)
@@ -472,7 +348,7 @@ def _settle_tips(ctx, servo: Servo) -> None:
     """
     _, _, _, cam = _devices(ctx, "camera-track-tips")
     tips = servo.tips
-    win = _track_window(tips, _size(cam))
+    win = track_window(tips, _size(cam))
     full = _embed(cam, win, _white_frame(cam, win))
     lo = float(np.median(full[win[1]:win[1] + win[3], win[0]:win[0] + win[2]]))
     tip = min(tips.left.mean, tips.right.mean)
@@ -636,77 +512,6 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
 
 
 # --- the part ----------------------------------------------------------------------------
-def _top_edges(outline, corner_i: int, min_length: float, fit: float) -> tuple[ImageEdge, ImageEdge] | None:
-    """The two edges at corner *corner_i*: to the nearest corner each way that is at least *min_length* off
-    (noise on a small outline splits one straight edge at spurious corners)."""
-    c = outline.corners.astype(float)
-    k = len(c)
-    if k < 3:
-        return None
-    here = c[corner_i]
-
-    def off_line(a: np.ndarray, b: np.ndarray, q: np.ndarray) -> float:
-        d = b - a
-        n = float(np.hypot(*d))
-        return abs(float(d[0] * (q[1] - a[1]) - d[1] * (q[0] - a[0]))) / n if n > 0 else float(np.hypot(*(q - a)))
-
-    def walk(step: int) -> tuple[float, float] | None:
-        """The next corner; past a too-near one only if it lies on the line (noise), not at a real step."""
-        j = 1
-        while j < k:
-            q = c[(corner_i + step * j) % k]
-            if float(np.hypot(*(q - here))) >= min_length:
-                return (float(q[0]), float(q[1]))
-            nxt = c[(corner_i + step * (j + 1)) % k]
-            if off_line(here, nxt, q) > 2.0:
-                return (float(q[0]), float(q[1]))      # a real corner: the edge is short, let the caller judge
-            j += 1
-        return None
-
-    before, after = walk(-1), walk(1)
-    if before is None or after is None or before == after:
-        return None
-    start = (float(here[0]), float(here[1]))
-    return (ImageEdge(start, _fitted_end(outline, corner_i, -1, before, fit)),
-            ImageEdge(start, _fitted_end(outline, corner_i, 1, after, fit)))
-
-
-def _fitted_end(outline, corner_i: int, step: int, end: tuple[float, float], reach: float) -> tuple[float, float]:
-    """The edge's far end re-aimed along the line fitted to the boundary next to the corner.
-
-    The corner worm smooths over a small step in the outline (a cube behind the handle, half hidden),
-    so a corner-to-corner line can cut across two edges; the first stretch of boundary from the corner
-    belongs to one.
-    """
-    b = outline.boundary.astype(float)
-    n = len(b)
-    i0 = int(outline.corner_index[corner_i])
-    here = b[i0]
-    e = np.asarray(end, float)
-    chord = e - here
-    length = float(np.hypot(*chord))
-    if length <= 0:
-        return end
-    # the boundary between the two corners: straight (keep the chord, the better estimate) or stepped?
-    dev, pts = 0.0, []
-    for j in range(1, n):
-        q = b[(i0 + step * j) % n]
-        if float(np.hypot(*(q - e))) < 1.0:
-            break
-        dev = max(dev, abs(float(chord[0] * (q[1] - here[1]) - chord[1] * (q[0] - here[0]))) / length)
-        d = float(np.hypot(*(q - here)))
-        if 2.0 <= d <= reach:
-            pts.append(q)
-    if dev < STEP_PX or len(pts) < 4:
-        return end
-    vx, vy, _, _ = cv2.fitLine(np.asarray(pts + [here], np.float32), cv2.DIST_L2, 0, 0.01, 0.01).ravel()
-    u = np.array([vx, vy], float)
-    if float(u @ (np.asarray(end) - here)) < 0:
-        u = -u
-    q = here + u * length
-    return (float(q[0]), float(q[1]))
-
-
 @behaviour(
     "find-part",
     objective="Look for a part underneath the hand and return its top edge: find the hand, threshold a window "
@@ -742,7 +547,7 @@ def find_part(ctx) -> PartView:
             why = "the view below the hand is outside the picture"
             continue
         win = (x0, y0, x1 - x0, y1 - y0)
-        g = _without_fingers(tips, closed, opened)
+        g = without_fingers(tips, closed, opened)
         sub = g[y0:y1, x0:x1]
         lo, hi = np.percentile(sub, (50, 99))
         if hi - lo < MIN_CONTRAST:
@@ -765,7 +570,7 @@ def find_part(ctx) -> PartView:
         if best is None:
             why = "no object below the hand"
             continue
-        pair = _top_edges(best, best_i, 0.35 * cube * s, 0.6 * cube * s)
+        pair = top_edges(best, best_i, 0.35 * cube * s, 0.6 * cube * s)
         if pair is None:
             why = "the object below the hand has no corners"
             continue
