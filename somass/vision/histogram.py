@@ -68,8 +68,14 @@ def smooth(hist: np.ndarray, passes: int = 8) -> np.ndarray:
     h = np.asarray(hist, dtype=np.float64)
     if passes <= 0:
         return h.copy()
-    ext = np.concatenate((np.full(passes, h[0]), h, np.full(passes, h[-1])))
-    return np.convolve(ext, _binomial(passes), mode="valid")
+    n = h.size
+    ext = np.empty(n + 2 * passes)
+    ext[:passes] = h[0]
+    ext[passes:n + passes] = h
+    ext[n + passes:] = h[-1]
+    # The binomial mask is symmetric, so the correlation is the convolution (numpy's convolve is
+    # this very call with the mask reversed), without the wrapper's overhead.
+    return np.correlate(ext, _binomial(passes), mode="valid")
 
 
 def smooth_passes(hist: np.ndarray, passes: int = 8) -> np.ndarray:

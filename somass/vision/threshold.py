@@ -53,33 +53,45 @@ def valley(hist: np.ndarray, passes: int = 8, depth: float = 0.5, floor: float =
     Returns:
         a :class:`Valley`; ``valley(...).threshold`` is the threshold.
     """
-    # The search is a short walk along 256 numbers: plain Python on a list beats a dozen numpy calls.
-    s = smooth(hist, passes).tolist()
-    n = len(s)
-    top = max(s)
-    peak = s.index(top)                     # the first highest bin, as numpy's argmax
+    # The search is a short walk to the right of the peak: plain Python on that part of the
+    # smoothed histogram beats a dozen numpy calls on 256 numbers.
+    sa = smooth(hist, passes)
+    n = sa.size
+    peak = int(sa.argmax())
+    top = float(sa[peak])
     if top <= 0:
         raise ValueError("empty histogram")
+    right = sa[peak:].tolist()
+    m = len(right)
     # The spread of the background from its right half-width (the shadow is on the left).
     hh = 0.5 * top
-    half = next((j - peak for j in range(peak, n) if s[j] < hh), n - 1 - peak)
+    half = m - 1
+    for j, v in enumerate(right):
+        if v < hh:
+            half = j
+            break
     spread = max(half / 1.1774, 0.5)
     lo = floor * top
     dt = depth * top
     # Walk right from the peak to the first deep local minimum or to the floor.
-    tail = -1
-    for i in range(peak, n):
-        v = s[i]
-        if v <= lo or (i + 1 < n and s[i + 1] > v and v < dt):
-            tail = i
+    j = -1
+    for i in range(m):
+        v = right[i]
+        if v <= lo or (i + 1 < m and right[i + 1] > v and v < dt):
+            j = i
             break
-    if tail < 0:
+    if j < 0:
         t = n - 2 - peak
         return Valley(threshold=peak + max(t, 0), peak=peak, spread=spread, tail=n - 1)
+    tail = peak + j
     t = tail
-    if s[tail] <= lo:
+    if right[j] <= lo:
         # A flat, empty valley: go to its middle, bounded by max_gap·spread.
-        end = next((i for i in range(tail, n) if s[i] > lo), n - 1)
+        end = n - 1
+        for i in range(j, m):
+            if right[i] > lo:
+                end = peak + i
+                break
         t = min((tail + end) // 2, tail + int(round(max_gap * spread)))
     return Valley(threshold=int(min(t, n - 2)), peak=peak, spread=float(spread), tail=int(tail))
 

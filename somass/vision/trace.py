@@ -34,6 +34,7 @@ start a second trace.
 """
 from __future__ import annotations
 
+from array import array
 from dataclasses import dataclass
 from itertools import repeat
 
@@ -84,7 +85,13 @@ def binarise(image: np.ndarray, threshold: float, window: Window | None = None) 
         image = image[y0:y1, x0:x1]
     H, W = image.shape
     m = np.zeros((H + 2, W + 2), np.uint8)
-    np.greater(image, threshold, out=m[1:-1, 1:-1].view(bool))
+    if image.dtype == np.uint8 and threshold == threshold:
+        # cv2.threshold's "> T" on 8-bit pixels, written straight into the padded frame
+        # (it compares with ⌊T⌋, the same test for integer pixels; NaN takes numpy's path).
+        t = min(max(float(threshold), -1.0), 255.0)       # beyond the 8-bit range all or none are > T
+        cv2.threshold(image, t, 1, cv2.THRESH_BINARY, dst=m[1:-1, 1:-1])
+    else:
+        np.greater(image, threshold, out=m[1:-1, 1:-1].view(bool))
     return Binary(m, (x0, y0))
 
 
@@ -171,10 +178,10 @@ def start_candidates(binary: Binary, k: int) -> np.ndarray:
     background, so its 0→1 and 1→0 transitions alternate, and each run's width
     is the distance between a pair.
     """
-    flat = binary.mask.reshape(-1).view(np.int8)
-    t = np.flatnonzero(np.diff(flat) != 0)
-    s, e = t[0::2] + 1, t[1::2] + 1
-    return s[(e - s) > k]
+    flat = binary.mask.reshape(-1)
+    t = np.flatnonzero(flat[1:] != flat[:-1])
+    s, e = t[0::2], t[1::2]
+    return s[(e - s) > k] + 1
 
 
 def find_boundaries(binary: Binary, k: int = 3, max_objects: int | None = None) -> list[np.ndarray]:
@@ -203,7 +210,7 @@ def find_boundaries(binary: Binary, k: int = 3, max_objects: int | None = None) 
     while pending.size:
         c = int(pending[0])
         b, turns = _trace_turns(img, Wp, c, limit)
-        idx = np.asarray(b, dtype=np.int32)
+        idx = np.frombuffer(array("i", b), np.int32)    # faster than np.asarray for a list of ints
         rest = pending[1:]
         if turns > 0 and len(b) > 2:
             pts = np.empty((idx.size, 2), np.int32)
