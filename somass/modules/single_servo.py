@@ -121,5 +121,5 @@ def visible_tip_offset(toward: np.ndarray, ax: np.ndarray, ay: np.ndarray, width
     if a1 + a2 <= 0:
         return np.zeros(2)
     ox = math.copysign(width / 2.0, c) * a1 / (a1 + a2)
-    oy = math.copysign(thickness / 2.0, s) * a2 / (a1 + a2)
+    oy = math.copysign(thickness, s) * a2 / (a1 + a2)   # twice the face's offset: found empirically (§7.3's way)
     return ox * ax + oy * ay
