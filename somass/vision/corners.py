@@ -73,6 +73,9 @@ def curvature(boundary: np.ndarray, w: int = W_DEFAULT) -> np.ndarray:
     else:
         ext = p.take(np.arange(-w, n + w) % n, axis=0)
     d = ext[2 * w:] + ext[:n] - 2.0 * p
+    if np.issubdtype(np.asarray(boundary).dtype, np.integer):
+        d *= d                  # integer points: every sum is exact, so any order gives einsum's result
+        return np.sqrt(d[:, 0] + d[:, 1])
     return np.sqrt(np.einsum("ij,ij->i", d, d))
 
 

@@ -205,7 +205,8 @@ def find_boundaries(binary: Binary, k: int = 3, max_objects: int | None = None) 
     done = np.zeros_like(binary.mask)
     dflat = done.reshape(-1)
     out: list[np.ndarray] = []
-    shift = np.array([1 - binary.origin[0], 1 - binary.origin[1]], np.int32)
+    ox, oy = binary.origin
+    shifted = ox != 0 or oy != 0
     pending = cands
     while pending.size:
         c = int(pending[0])
@@ -214,10 +215,11 @@ def find_boundaries(binary: Binary, k: int = 3, max_objects: int | None = None) 
         rest = pending[1:]
         if turns > 0 and len(b) > 2:
             pts = np.empty((idx.size, 2), np.int32)
-            np.divmod(idx, Wp, out=(pts[:, 1], pts[:, 0]))
+            np.divmod(idx - (Wp + 1), Wp, out=(pts[:, 1], pts[:, 0]))   # unpadded (x, y)
             if rest.size:
-                cv2.fillPoly(done, [pts], 1)
-            pts -= shift
+                cv2.fillPoly(done, [pts], 1, offset=(1, 1))
+            if shifted:
+                pts += (ox, oy)
             out.append(pts)
             if max_objects is not None and len(out) >= max_objects:
                 break

@@ -63,6 +63,15 @@ def best(fn, batches: int, per: int) -> float:
     return t_best * 1e6
 
 
+def cpu(fn, calls: int) -> float:
+    """CPU time per call (µs) by ``time.process_time`` over *calls* calls: not charged for time the
+    process waits while other jobs run, so steadier than wall time on a loaded machine."""
+    t = time.process_time()
+    for _ in range(calls):
+        fn()
+    return (time.process_time() - t) / calls * 1e6
+
+
 def ours_stages(img, window):
     h = histogram(img, step=2, window=window)
     T = valley(h).threshold
@@ -169,6 +178,14 @@ def main(argv=None) -> int:
         n = len(analyse(rendered).objects)
         print(f"{'cell frame 512²':13s}: ours {to_r / 1000:.3f} ms/frame ({1e6 / to_r:,.0f} frames/s), OpenCV "
               f"{tc_r / 1000:.3f} ms; ours/OpenCV = {to_r / tc_r:.2f}; {n} object(s) (somass render --seed 1 --grey)")
+    print()
+    calls = args.repeat * args.per
+    print(f"CPU time per frame (time.process_time over {calls} calls each, ours then OpenCV, twice):")
+    for name, img, w in cases:
+        o, c = ours_stages(img, w)["total"], opencv_stages(img, w)["total"]
+        co = min(cpu(o, calls), cpu(o, calls))
+        cc = min(cpu(c, calls), cpu(c, calls))
+        print(f"{name:13s}: ours {co:7.1f} µs, OpenCV {cc:6.1f} µs; ours/OpenCV = {co / cc:.2f}")
     to, tc = res["256×256", "total"]
     print()
     print(f"goal: whole pipeline at 256×256 ≤ 1 ms: {'met' if to <= 1000 else 'NOT met'} ({to / 1000:.3f} ms)")
