@@ -64,7 +64,8 @@ class Edge(NamedTuple):
 
 def curvature(boundary: np.ndarray, w: int = W_DEFAULT) -> np.ndarray:
     """D at every boundary point taken as the worm's middle: |P_{m+w} − 2P_m + P_{m−w}| (8.21), cyclic."""
-    p = np.asarray(boundary, dtype=np.float64)
+    b = np.asarray(boundary)
+    p = b.astype(np.float64)
     n = p.shape[0]
     if n == 0:
         return np.zeros(0)
@@ -73,7 +74,7 @@ def curvature(boundary: np.ndarray, w: int = W_DEFAULT) -> np.ndarray:
     else:
         ext = p.take(np.arange(-w, n + w) % n, axis=0)
     d = ext[2 * w:] + ext[:n] - 2.0 * p
-    if np.issubdtype(np.asarray(boundary).dtype, np.integer):
+    if b.dtype.kind in "iu":
         d *= d                  # integer points: every sum is exact, so any order gives einsum's result
         return np.sqrt(d[:, 0] + d[:, 1])
     return np.sqrt(np.einsum("ij,ij->i", d, d))
