@@ -36,6 +36,7 @@ from __future__ import annotations
 
 from array import array
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import repeat
 
 import cv2
@@ -124,8 +125,62 @@ def _trace_rules(img: bytes, Wp: int, c0: int, max_steps: int) -> list[int]:
     return _trace_turns(img, Wp, c0, max_steps)[0]
 
 
+_WRAP = 1024     #: heading tables repeat this many times, so an unreduced heading indexes them directly
+
+
+@lru_cache(maxsize=16)
+def _heading_tables(Wp: int) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """Flat offsets of R (ahead) and L (ahead-left) for each heading, repeated ``_WRAP`` times.
+
+    Indexing with the running heading h (rights − lefts, not reduced mod 4; negative indices
+    wrap too) gives the same offsets as ``h % 4``, so the loop spends no operation on the modulo.
+    """
+    return (-Wp, 1, Wp, -1) * _WRAP, (-Wp - 1, 1 - Wp, Wp + 1, Wp - 1) * _WRAP
+
+
 def _trace_turns(img: bytes, Wp: int, c0: int, max_steps: int) -> tuple[list[int], int]:
-    """The observer's loop; also returns right turns minus left turns: +4 round an object, −4 round a hole."""
+    """The observer's loop; also returns right turns minus left turns: +4 round an object, −4 round a hole.
+
+    The same rules as :func:`_trace_turns_mod`, one step at a time, with the heading kept
+    unreduced (it is then the turn count itself).  A boundary that winds more than
+    ``_WRAP`` quarter turns one way before unwinding (a tight spiral) runs off the tables
+    and is traced again by :func:`_trace_turns_mod`.
+    """
+    ahead, diag = _heading_tables(Wp)
+    c, h = c0, 0            # the scan enters from the left: background is west, so heading north
+    out = [c0]
+    append = out.append
+    try:
+        for _ in repeat(None, max_steps):
+            d = c + diag[h]
+            if img[d]:                      # L is object (OO or OX): report L, turn left
+                c = d
+                h -= 1
+                append(c)
+                if c == c0 and not h & 3:
+                    break
+            else:
+                d = c + ahead[h]
+                if img[d]:                  # XO: report R and go ahead
+                    c = d
+                    append(c)
+                    if c == c0 and not h & 3:
+                        break
+                else:                       # XX: turn right
+                    h += 1
+                    if c == c0 and not h & 3:
+                        break
+        else:
+            raise RuntimeError("boundary tracer did not return to its start (corrupt image?)")
+    except IndexError:
+        return _trace_turns_mod(img, Wp, c0, max_steps)
+    if len(out) > 1 and out[-1] == c0:
+        out.pop()
+    return out, h
+
+
+def _trace_turns_mod(img: bytes, Wp: int, c0: int, max_steps: int) -> tuple[list[int], int]:
+    """The observer's loop with the heading reduced mod 4 every turn (the reference form)."""
     # headings 0..3 = north, east, south, west (image y grows downwards)
     ahead = (-Wp, 1, Wp, -1)
     # L = C + ahead[h] + ahead[left(h)], left(h) = (h + 3) % 4

@@ -103,3 +103,41 @@ def test_smooth_by_correlation_equals_one_binomial_convolution(passes):
         k = np.convolve(k, [0.25, 0.5, 0.25])
     ext = np.concatenate((np.full(passes, h[0]), h, np.full(passes, h[-1]))).astype(np.float64)
     assert np.array_equal(smooth(h, passes), np.convolve(ext, k, mode="valid"))
+
+
+def blob_mask(seed, size=(70, 60)):
+    """Random blobs with holes and one-pixel necks: every kind of turn the observer makes."""
+    rng = np.random.default_rng(seed)
+    img = (rng.random(size[::-1]) < 0.45).astype(np.uint8) * 200
+    return binarise(img, 100)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_unreduced_heading_tracer_equals_the_mod_4_tracer(seed):
+    """The tracer with the heading kept unreduced reports the same points and turn count (§8.3)."""
+    import somass.vision.trace as tr
+    b = blob_mask(seed)
+    img, Wp = b.mask.tobytes(), b.width
+    starts = tr.start_candidates(b, 0)[:40].tolist()
+    assert starts
+    for c in starts:
+        if not img[c - 1]:
+            assert tr._trace_turns(img, Wp, c, 10 ** 6) == tr._trace_turns_mod(img, Wp, c, 10 ** 6)
+
+
+def test_a_boundary_winding_past_the_tables_falls_back(monkeypatch):
+    """With tables one heading-cycle long, any outline turning left twice in a row runs off them;
+    the reference tracer then gives the same boundaries."""
+    import somass.vision.trace as tr
+    b = binarise(frame(2), 80)
+    want = [x.tolist() for x in find_boundaries(b, 3)]
+    calls = []
+    real = tr._trace_turns_mod
+    monkeypatch.setattr(tr, "_WRAP", 1)
+    monkeypatch.setattr(tr, "_trace_turns_mod", lambda *a: calls.append(1) or real(*a))
+    tr._heading_tables.cache_clear()
+    try:
+        got = [x.tolist() for x in find_boundaries(b, 3)]
+    finally:
+        tr._heading_tables.cache_clear()
+    assert calls and got == want
