@@ -99,10 +99,13 @@ class Session:
 
 
 def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, frames: str | None,
-                 video: str | None, fps: float) -> Session:
-    """Build the cell for *seed*; the target comes from the plan's header, or *shape_cells* (which win)."""
+                 video: str | None, fps: float, disturbance: tuple[float, float] | None = None) -> Session:
+    """Build the cell for *seed*; the target comes from the plan's header, or *shape_cells* (which win).
+
+    *disturbance* ``(± mm, ± degrees)`` overrides the cell file's ``[disturbance]``.
+    """
     try:
-        sc = build(cell, seed)
+        sc = build(cell, seed, disturbance=disturbance)
     except CellError as exc:
         raise SessionError(str(exc)) from None
     target = None

@@ -264,6 +264,21 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
 # --- execution: run (issue 5) -----------------------------------------------
 
 
+def _disturbance_option(value: str | None) -> tuple[float, float] | None:
+    """``--disturbance XY,YAW``: two finite numbers >= 0 (mm, degrees)."""
+    if value is None:
+        return None
+    import math
+
+    try:
+        xy, yaw = (float(v) for v in value.split(","))
+    except ValueError:
+        raise click.BadParameter(f"{value!r}: write XY,YAW (mm, degrees), e.g. 30,40") from None
+    if not (math.isfinite(xy) and math.isfinite(yaw)) or xy < 0 or yaw < 0:
+        raise click.BadParameter(f"{value!r}: both ranges must be finite numbers >= 0")
+    return (xy, yaw)
+
+
 @cli.command("run")
 @click.argument("plan")
 @click.option("--cell", "cell", type=click.Path(dir_okay=False), default=None,
@@ -283,8 +298,12 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
 @click.option("--yaw", "yaw", type=click.Choice(["auto", "right", "vplus"]), default="auto", show_default=True,
               help="How RZ turns the hand: right-handed (somass planner plans) or V+ (thesis plans); "
                    "auto: right-handed when the plan has a somass-target header.")
+@click.option("--disturbance", "disturbance", callback=lambda c, p, v: _disturbance_option(v), default=None,
+              metavar="XY,YAW", help="Disturb every part by up to ± XY mm and ± YAW degrees (e.g. 30,40), "
+                                     "overriding the cell's [disturbance].")
 def run_cmd(plan: str, cell: str | None, seed: int, shape: str | None, as_json: bool, trace: str | None,
-            frames: str | None, video: str | None, fps: float, yaw: str) -> None:
+            frames: str | None, video: str | None, fps: float, yaw: str,
+            disturbance: tuple[float, float] | None) -> None:
     """Check a plan, build the cell from the seed, run the plan and score the assembly (thesis §4.1.3, §7.2).
 
     Exit 0 for a verified assembly (or a plan without a target that ran
@@ -295,7 +314,7 @@ def run_cmd(plan: str, cell: str | None, seed: int, shape: str | None, as_json: 
 
     try:
         summary = run_plan_file(plan, open_session, cell=cell, seed=seed, shape=shape, trace=trace, frames=frames,
-                                video=video, fps=fps, yaw=yaw, echo=click.echo)
+                                video=video, fps=fps, yaw=yaw, disturbance=disturbance, echo=click.echo)
     except RunError as exc:
         click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import re
 import time
 from dataclasses import dataclass, field
@@ -179,10 +180,13 @@ def _table(score: dict, pieces: dict[str, str]) -> list[str]:
 def run_plan_file(plan: str, open_session: Callable[..., Any], *, cell: str | None = None, seed: int = 0,
                   shape: str | None = None, trace: str | None = None, frames: str | None = None,
                   video: str | None = None, fps: float = 5.0, yaw: str = "auto",
+                  disturbance: tuple[float, float] | None = None,
                   echo: Callable[[str], None] = print) -> dict:
     """Check *plan*, run it in a session opened by *open_session*, score it; returns the JSON summary.
 
-    Raises :class:`RunError` for bad input, before anything moves.
+    *disturbance* ``(± mm, ± degrees)`` overrides the cell's ``[disturbance]``
+    ranges (the issue's ±30 mm / ±40° runs).  Raises :class:`RunError` for bad
+    input, before anything moves.
     """
     import os
     import tempfile
@@ -226,11 +230,19 @@ def run_plan_file(plan: str, open_session: Callable[..., Any], *, cell: str | No
     reading = yaw_reading(yaw, header is not None)
     if reading == "vplus":
         program = read_vplus(program)
+    if disturbance is not None:
+        xy, dyaw = (float(v) for v in disturbance)
+        if not (math.isfinite(xy) and math.isfinite(dyaw) and xy >= 0 and dyaw >= 0):
+            raise RunError(f"--disturbance {xy:g},{dyaw:g}: error: the ranges must be finite numbers >= 0")
+        disturbance = (xy, dyaw)
+    extra = {} if disturbance is None else {"disturbance": disturbance}
     try:
-        session = open_session(cell, seed, header, shape_cells, frames, video, fps)
+        session = open_session(cell, seed, header, shape_cells, frames, video, fps, **extra)
     except ValueError as exc:
         raise RunError(str(exc)) from None
-    echo(f"run {path}: cell {cell or 'default'}, seed {seed}, yaw read {'the V+ way' if reading == 'vplus' else 'right-handed'}")
+    dist = "" if disturbance is None else f", disturbance ±{disturbance[0]:g} mm ±{disturbance[1]:g} deg"
+    echo(f"run {path}: cell {cell or 'default'}, seed {seed}{dist}, "
+         f"yaw read {'the V+ way' if reading == 'vplus' else 'right-handed'}")
     echo(f"{'line':>4} {'sim s':>8} {'wall s':>7}  statement")
 
     def show(rec: dict) -> None:
@@ -242,6 +254,7 @@ def run_plan_file(plan: str, open_session: Callable[..., Any], *, cell: str | No
     finally:
         session.close()
     summary: dict[str, Any] = {"plan": str(path), "seed": seed, "yaw_reading": reading,
+                               "disturbance": list(disturbance) if disturbance is not None else None,
                                "sim_time_s": round(ex.sim_time, 3), "wall_time_s": round(ex.wall_time, 3),
                                "lines_executed": len(ex.lines), "failed_line": None, "error": None}
     if ex.failure is not None:

@@ -195,7 +195,7 @@ SWEEP_START = 40.0     #: mm beyond the nominal face where a sweep starts (cover
 SETTLE = 6.0           #: mm, the end of a sweep, done slowly
 SETTLE_SPEED = 30.0    #: mm/s (a part pushed at this speed slides on 0.1 mm)
 SWEEP_START_AGAIN = 12.0  #: mm, where the sweeps of the second round start
-ROUNDS = 2             #: the four sweeps are made twice: the first squares the part up, the second places it
+PRE_PUSH = 60.0        #: mm past the nominal face the squaring pushes of an L-bottomed part go (±30 mm, and the turn)
 BACK_OFF = 60.0        #: mm the hand withdraws along its own axis after a release on the regrasp table
 WIDTH_TOL = 2.5        #: mm, how far the closed jaw may read from the nominal cube and still hold one
 
@@ -328,8 +328,49 @@ def _axes(loc: Transform, e: Transform):
     return d, ly, 1
 
 
+def _sweep_program(r1, r2, c):
+    """The sweeps of one zpatget: (pass, side, push past the nominal face in mm, start distance in mm).
+
+    *r1*, *r2* are the bottom layer's (lo, hi) across each pass, in mm; *c* the cube.  The
+    last round is always figure 4-6's: x low, x high, y low, y high, started
+    close.  What comes before squares the part up, and how depends on the
+    box the arguments describe (a module knows its arguments, nothing else):
+
+    * a bar (one pass spans a single cube): pushed broadside first, from
+      both sides, then end on.  A long part pushed end on turns
+      unpredictably; pushed on its long side it squares up (Mason).
+    * a box more than a cube both ways (the L-tromino bottoms of fork3, left
+      and right): its hull may have a diagonal face where a corner cube is
+      missing, and at 40° a sweep squares the part against that diagonal
+      (a stable push orientation, Goldberg 1993) and leaves it 45° or 90°
+      off.  The faces through the grasp cube (the cube under loc, always
+      there) are pushed first, y then x then y again, each PRE_PUSH past its
+      nominal place so that even a part disturbed away from the edge is
+      pushed far enough to turn square; only then the far faces.  Which
+      corner is missing the module cannot know: pushing y first copes with a
+      missing corner opposite the grasp cube or beside it along y (every
+      presentation of the default cell), not with one beside it along x
+      (docs/execution.md).
+    """
+    w = (r1[1] - r1[0], r2[1] - r2[0])
+    out = []
+    if min(w) > 1.5 * c:
+        sy = 1.0 if abs(r2[1] - c / 2) < 1e-6 else -1.0
+        sx = 1.0 if abs(r1[1] - c / 2) < 1e-6 else -1.0
+        st = SWEEP_START + 0.35 * w[0]
+        out += [(1, sy, PRE_PUSH, st), (0, sx, PRE_PUSH, st), (1, sy, PRE_PUSH, st + PRE_PUSH),
+                (1, -sy, 0.0, st + PRE_PUSH), (0, -sx, 0.0, st + PRE_PUSH)]
+    else:
+        broadside = sorted((0, 1), key=lambda k: -w[1 - k])
+        for k in broadside:
+            out += [(k, -1.0, 0.0, SWEEP_START + 0.35 * w[1 - k]), (k, 1.0, 0.0, SWEEP_START + 0.35 * w[1 - k])]
+    for k in (0, 1):
+        out += [(k, -1.0, 0.0, SWEEP_START_AGAIN), (k, 1.0, 0.0, SWEEP_START_AGAIN)]
+    return out
+
+
 def _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
-    """Four sweeps of the edge (figure 4-6): low then high side of each pass."""
+    """The sweeps of the edge (figure 4-6): a squaring round, then low and high side of x, then of y."""
     arm, gripper, edge = _devices(ctx, "zpatget", edge=True)
     c = ctx.cube
     edge.lift()
@@ -337,41 +378,34 @@ def _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
     gripper.wait()
     gx, gy, gz = loc.position
     ranges = [(float(lo1) * c, float(hi1) * c), (float(lo2) * c, float(hi2) * c)]
+    es = (e1, e2)
     z = gz + SWEEP_CLEAR
     thick = getattr(edge, "thickness", 10.0)
-    passes = [(0, e1, ranges[0]), (1, e2, ranges[1])]
-    # The first round pushes the part broadside first: a long part pushed end on
-    # turns unpredictably, pushed on its long side it squares up (Mason).  The last
-    # round keeps figure 4-6's order, x then y.
-    broadside = sorted(passes, key=lambda q: -(ranges[1 - q[0]][1] - ranges[1 - q[0]][0]))
-    order = [(0, q) for q in broadside] + [(r, q) for r in range(1, ROUNDS) for q in passes]
-    for rnd, (k, e, (lo, hi)) in order:
-        d, n, axis = _axes(loc, e)
+    for k, side, push, start_off in _sweep_program(*ranges, c):
+        d, n, axis = _axes(loc, es[k])
+        lo, hi = ranges[k]
         olo, ohi = ranges[1 - k]
         m = loc.matrix[:2, 1 - axis]
         mid = (olo + ohi) / 2.0
         # The hand's y axis carries the edge; turn it along d.
         yaw = math.degrees(math.atan2(d[1], d[0])) - 90.0
-        # The first round starts beyond the disturbance; the second, with the part
-        # already close to its place, starts just clear of it.
-        start_off = SWEEP_START + 0.35 * (ohi - olo) if rnd == 0 else SWEEP_START_AGAIN
-        for face, side in ((lo, -1.0), (hi, 1.0)):
-            stop = face + side * thick / 2.0
-            begin = stop + side * start_off
-            p0 = (gx + begin * n[0] + mid * m[0], gy + begin * n[1] + mid * m[1])
-            p1 = (gx + stop * n[0] + mid * m[0], gy + stop * n[1] + mid * m[1])
-            here = arm.here()
-            if here.position[2] < z + 1.0:
-                _go(arm, _at_z(here, z + 60.0), TRANSIT_SPEED)
-            _go(arm, Transform.xyz_rz(p0[0], p0[1], z + 60.0, yaw), TRANSIT_SPEED)
-            _go(arm, Transform.xyz_rz(p0[0], p0[1], z, yaw), TRANSIT_SPEED)
-            edge.lower()
-            # Slow for the last few mm, so the part does not slide on past the face.
-            q = (p1[0] + side * SETTLE * n[0], p1[1] + side * SETTLE * n[1])
-            _go(arm, Transform.xyz_rz(q[0], q[1], z, yaw), SWEEP_SPEED)
-            _go(arm, Transform.xyz_rz(p1[0], p1[1], z, yaw), SETTLE_SPEED)
-            edge.lift()
-            _go(arm, Transform.xyz_rz(p0[0], p0[1], z, yaw), TRANSIT_SPEED)
+        face = lo if side < 0 else hi
+        stop = face + side * thick / 2.0 - side * push
+        begin = stop + side * (start_off + push)
+        p0 = (gx + begin * n[0] + mid * m[0], gy + begin * n[1] + mid * m[1])
+        p1 = (gx + stop * n[0] + mid * m[0], gy + stop * n[1] + mid * m[1])
+        here = arm.here()
+        if here.position[2] < z + 1.0:
+            _go(arm, _at_z(here, z + 60.0), TRANSIT_SPEED)
+        _go(arm, Transform.xyz_rz(p0[0], p0[1], z + 60.0, yaw), TRANSIT_SPEED)
+        _go(arm, Transform.xyz_rz(p0[0], p0[1], z, yaw), TRANSIT_SPEED)
+        edge.lower()
+        # Slow for the last few mm, so the part does not slide on past the face.
+        q = (p1[0] + side * SETTLE * n[0], p1[1] + side * SETTLE * n[1])
+        _go(arm, Transform.xyz_rz(q[0], q[1], z, yaw), SWEEP_SPEED)
+        _go(arm, Transform.xyz_rz(p1[0], p1[1], z, yaw), SETTLE_SPEED)
+        edge.lift()
+        _go(arm, Transform.xyz_rz(p0[0], p0[1], z, yaw), TRANSIT_SPEED)
     _up(arm)
     return None
 
