@@ -146,3 +146,42 @@ def test_every_figure_the_planner_plans_is_built(shape, tmp_path):
         pytest.skip(f"the planner declines {shape}: {r.output.strip().splitlines()[-1:]}")
     r, js = _run(str(out), "--seed", "0", "--json")
     assert r.exit_code == 0 and js["verified"], (shape, js.get("reasons"), js.get("error"))
+
+
+@pytest.mark.parametrize("seed", [1, 15])
+def test_the_chair_verifies_with_forty_degree_disturbances(seed):
+    """±30 mm / ±40° (the issue's range for zpatget): seeds whose fork3, left or right the old sweeps
+    squared against their L bottom's diagonal face, so that zget failed."""
+    from sim.cell import build
+    from sim.score import Target, score
+    from somass.execution import execute
+    from somass.lang.cellnames import default_cell_path, load_cell_names
+    from somass.lang.check import load_checked
+    from somass.lang.parser import split_lines
+
+    plan = ROOT / "plans" / "chair.txt"
+    text = plan.read_text()
+    prog = load_checked(plan, names=load_cell_names(default_cell_path()))
+    header, _ = read_target_header(text)
+    c = build(None, seed, disturbance=(30.0, 40.0), cameras=False)
+    ex = execute(prog, c.devices, split_lines(text))
+    assert ex.failure is None, str(ex.failure)
+    s = score(c.world, Target.from_header(header, c.locations, c.spec.cube))
+    assert s.verified, s.reasons
+    assert max(p.position_error for p in s.parts.values()) < 3.0
+
+
+@pytest.mark.parametrize("value,why", [("30", "write XY,YAW"), ("30,x", "write XY,YAW"), ("-1,40", ">= 0"),
+                                       ("30,nan", ">= 0"), ("1,2,3", "write XY,YAW")])
+def test_run_refuses_a_bad_disturbance(value, why):
+    r = CliRunner().invoke(cli, ["run", "plan56", "--disturbance", value])
+    assert r.exit_code == 2 and "--disturbance" in r.output and why in r.output and "Traceback" not in r.output
+
+
+def test_run_disturbance_overrides_the_cell_and_is_reported(tmp_path):
+    plan = tmp_path / "one.txt"
+    plan.write_text(SHORT)
+    r, js = _run(str(plan), "--seed", "2", "--disturbance", "0,0", "--json")
+    assert r.exit_code == 0 and js["disturbance"] == [0.0, 0.0] and "disturbance ±0 mm ±0 deg" in r.output
+    r2, js2 = _run(str(plan), "--seed", "2", "--json")
+    assert js2["disturbance"] is None

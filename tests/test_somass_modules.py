@@ -121,6 +121,43 @@ def test_zpatget_copes_with_forty_degrees_for_a_bar(seed):
     assert abs(p.x - ex) < 1.0 and abs(p.y - ey) < 1.0 and abs(p.yaw) < 1.0
 
 
+def _disturb(c, name, dx, dy, dyaw):
+    """Put *name* at its nominal get moved by (dx, dy) mm and turned by dyaw degrees."""
+    w = c.world
+    p = w.parts[name]
+    loc = c.locations[f"{name}.get"]
+    w._remove_body(name)
+    x, y, _ = loc.apply((dx, dy, 0.0))
+    p.x, p.y, p.yaw = float(x), float(y), loc.yaw + dyaw
+    w._drop(p, "placed")
+
+
+@pytest.mark.parametrize("name,dx,dy,dyaw", [
+    # corners of the ±30 mm / ±40° range where the old sweeps squared the L bottom against its diagonal
+    ("b4", -30, -30, -20), ("b4", -30, 30, 40), ("b4", -30, 0, 40), ("b5", 30, -30, 40), ("b5", 0, 0, 40),
+    ("b5", 30, -30, -40), ("b7", 30, 30, -40), ("b7", -30, 30, -40), ("b7", 30, 30, 30), ("b7", 30, -30, 40),
+])
+def test_zpatget_squares_an_l_bottomed_part_from_forty_degrees(name, dx, dy, dyaw):
+    c, ctx = _cell(1, (0.0, 0.0))
+    _disturb(c, name, dx, dy, dyaw)
+    m.zpatget(ctx, c.locations[f"{name}.get"], *SWEEPS[name])
+    p = c.world.parts[name]
+    ex, ey = _expected(c, name)
+    assert abs(p.x - ex) < 1.0 and abs(p.y - ey) < 1.0 and abs(p.yaw) < 1.0, (p.x - ex, p.y - ey, p.yaw)
+    assert not [e for e in c.world.events if e.kind == "topple"]
+
+
+@pytest.mark.parametrize("r1,r2,first", [
+    ((-45.0, 15.0), (-45.0, 15.0), [(1, 1.0, 60.0), (0, 1.0, 60.0), (1, 1.0, 60.0), (1, -1.0, 0.0), (0, -1.0, 0.0)]),
+    ((-45.0, 15.0), (-15.0, 45.0), [(1, -1.0, 60.0), (0, 1.0, 60.0), (1, -1.0, 60.0), (1, 1.0, 0.0), (0, -1.0, 0.0)]),
+    ((-15.0, 75.0), (-15.0, 15.0), [(1, -1.0, 0.0), (1, 1.0, 0.0)]),     # a bar: broadside first
+])
+def test_the_sweep_program_pushes_the_grasp_cube_faces_first(r1, r2, first):
+    prog = m._sweep_program(r1, r2, 30.0)
+    assert [(k, s, push) for k, s, push, _ in prog[:len(first)]] == first
+    assert [(k, s) for k, s, _, _ in prog[-4:]] == [(0, -1.0), (0, 1.0), (1, -1.0), (1, 1.0)]   # figure 4-6
+
+
 @pytest.mark.parametrize("seed,name,pick", [(3, "b4", m.zget), (5, "b1", m.zget), (3, "b6", m.zpick)])
 def test_zget_and_zpick_hold_the_grasped_cube_centred(seed, name, pick):
     c, ctx = _cell(seed, (30.0, 15.0))
