@@ -92,7 +92,11 @@ def zpcalc(ctx, origin, loc, x, y, padx, pady, mode):
         param("hi2", "real", "in", "high face across the second pass's edge, cube units"),
     ),
     assumptions=("the part lies within about ±30 mm and ±40° of loc (§4.8)",
-                 "nothing else lies within the sweep area",
+                 "a cube of the bottom layer lies under loc (the grasp cube's)",
+                 "an L-shaped bottom layer misses the corner opposite that cube or beside it along y "
+                 "(every presentation of the default cell; one beside it along x may be left a quarter "
+                 "turn out from the far corners of +40°)",
+                 "nothing else lies within the sweep area (it pushes up to 60 mm past a face)",
                  "motions are slow enough to be quasi-static (50-100 mm/s, §4.8)"),
     failures=("the cell has no sweeping edge",
               "(sensorless: a part beyond its range is left out of place, and zget's snap finds it missing)"),
@@ -349,8 +353,8 @@ def _sweep_program(r1, r2, c):
       pushed far enough to turn square; only then the far faces.  Which
       corner is missing the module cannot know: pushing y first copes with a
       missing corner opposite the grasp cube or beside it along y (every
-      presentation of the default cell), not with one beside it along x
-      (docs/execution.md).
+      presentation of the default cell); one beside it along x is squared
+      too, except from the far corners of +40° (docs/execution.md).
     """
     w = (r1[1] - r1[0], r2[1] - r2[0])
     out = []
@@ -358,7 +362,7 @@ def _sweep_program(r1, r2, c):
         sy = 1.0 if abs(r2[1] - c / 2) < 1e-6 else -1.0
         sx = 1.0 if abs(r1[1] - c / 2) < 1e-6 else -1.0
         st = SWEEP_START + 0.35 * w[0]
-        out += [(1, sy, PRE_PUSH, st), (0, sx, PRE_PUSH, st), (1, sy, PRE_PUSH, st + PRE_PUSH),
+        out += [(1, sy, PRE_PUSH, st), (0, sx, PRE_PUSH, st), (1, sy, PRE_PUSH, st),
                 (1, -sy, 0.0, st + PRE_PUSH), (0, -sx, 0.0, st + PRE_PUSH)]
     else:
         broadside = sorted((0, 1), key=lambda k: -w[1 - k])
