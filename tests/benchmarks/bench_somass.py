@@ -7,7 +7,13 @@ memory of the process (goals: >= 99 % verified, <= 1 s wall per assembly,
 ``somass plan`` and runs each on N seeds; ``--yaw`` widens the part
 disturbance (the issue's ±30 mm / ±40°).
 
-    python tests/benchmarks/bench_somass.py [--n 100] [--yaw 15] [--figures] [--plan FILE]
+``--pat-experiment`` builds the chair and then tries a closing pat (Salmon
+1989, §4.1.2) with the sweeping edge: the bottom layer pushed from +x and +y
+to the unpadded figure's faces (+1 mm).  It prints the position errors
+against the unpadded figure and the padded plan before and after, per part:
+the evidence for leaving patting out (docs/execution.md).
+
+    python tests/benchmarks/bench_somass.py [--n 100] [--yaw 15] [--figures] [--plan FILE] [--pat-experiment]
 """
 from __future__ import annotations
 
@@ -45,6 +51,70 @@ def run_one(plan: Path, seed: int, disturbance) -> tuple[bool, float, float, str
     return s.verified, ex.sim_time, ex.wall_time, "; ".join(s.reasons)
 
 
+def _pat(ctx, origin, xmax: float, ymax: float, tol: float = 1.0) -> None:
+    """The experimental pat: the edge pushes the bottom layer from +x to x = xmax + tol, then from +y."""
+    from somass.lang.values import Transform
+    from somass.modules import somass as m
+
+    arm, gripper, edge = m._devices(ctx, "pat", edge=True)
+    gripper.open()
+    gripper.wait()
+    edge.lift()
+    ox, oy, _ = origin.position
+    for axis, face in ((0, xmax), (1, ymax)):
+        stop = face + tol + edge.thickness / 2
+        begin = stop + 25.0
+        pts = [(ox + v, oy) if axis == 0 else (ox, oy + v) for v in (begin, stop)]
+        yaw = 0.0 if axis == 0 else -90.0
+        m._up(arm)
+        m._go(arm, Transform.xyz_rz(*pts[0], m.SAFE_Z, yaw), m.TRANSIT_SPEED)
+        m._go(arm, Transform.xyz_rz(*pts[0], 100.0, yaw), m.TRANSIT_SPEED)
+        edge.lower()
+        m._go(arm, Transform.xyz_rz(*pts[1], 100.0, yaw), m.SETTLE_SPEED)
+        edge.lift()
+        m._go(arm, Transform.xyz_rz(*pts[0], 100.0, yaw), m.TRANSIT_SPEED)
+    m._up(arm)
+
+
+def pat_experiment(plan: Path, n: int, disturbance) -> None:
+    from somass.context import Context
+
+    text = plan.read_text()
+    prog = load_checked(plan, names=load_cell_names(default_cell_path()))
+    header, _ = read_target_header(text)
+    flat = {k: v for k, v in header.items() if k != "pads"}
+    half = max(header["extent"][0], header["extent"][1]) * header["cube"] / 2.0
+    sums = {"flat0": 0.0, "flat1": 0.0, "pad0": 0.0, "pad1": 0.0}
+    per: dict[str, list[float]] = {}
+    ok = 0
+    for seed in range(n):
+        c = build(None, seed, disturbance=disturbance, cameras=False)
+        ex = execute(prog, c.devices, split_lines(text))
+        if ex.failure is not None:
+            print(f"  seed {seed}: {ex.failure}")
+            continue
+        tp = Target.from_header(header, c.locations, c.spec.cube)
+        tf = Target.from_header(flat, c.locations, c.spec.cube)
+        f0, p0 = score(c.world, tf), score(c.world, tp)
+        _pat(Context(c.devices), c.locations[header.get("origin", "centre")], half, half)
+        f1, p1 = score(c.world, tf), score(c.world, tp)
+        ok += p1.verified
+        for key, sc in (("flat0", f0), ("flat1", f1), ("pad0", p0), ("pad1", p1)):
+            sums[key] += sum(q.position_error for q in sc.parts.values()) / len(sc.parts)
+        for k in f0.parts:
+            per.setdefault(k, [0.0, 0.0])
+            per[k][0] += f0.parts[k].position_error
+            per[k][1] += f1.parts[k].position_error
+        topples = sum(e.kind == "topple" for e in c.world.events)
+        if topples:
+            print(f"  seed {seed}: {topples} topple(s) after the pat")
+    print(f"pat experiment, {n} seeds: mean position error per part against the unpadded figure "
+          f"{sums['flat0'] / n:.2f} mm before, {sums['flat1'] / n:.2f} mm after; against the padded plan "
+          f"{sums['pad0'] / n:.2f} before, {sums['pad1'] / n:.2f} after; {ok}/{n} still verified")
+    print("  per part, unpadded, before -> after (mm): " +
+          " ".join(f"{k} {v[0] / n:.1f}->{v[1] / n:.1f}" for k, v in sorted(per.items())))
+
+
 def bench(plan: Path, n: int, disturbance, label: str) -> tuple[int, int]:
     ok = 0
     sims, walls = [], []
@@ -67,10 +137,13 @@ def main() -> None:
     ap.add_argument("--yaw", type=float, default=15.0, help="± degrees part disturbance")
     ap.add_argument("--figures", action="store_true", help="plan and run every figure under plans/shapes")
     ap.add_argument("--plan", type=Path, default=ROOT / "plans" / "chair.txt")
+    ap.add_argument("--pat-experiment", action="store_true", help="try a closing pat after the plan (left out)")
     a = ap.parse_args()
     dist = (a.xy, a.yaw)
     print(f"disturbance ±{a.xy:g} mm, ±{a.yaw:g} deg; {a.n} seeds")
-    if a.figures:
+    if a.pat_experiment:
+        pat_experiment(a.plan, a.n, dist)
+    elif a.figures:
         tot = [0, 0]
         with tempfile.TemporaryDirectory() as d:
             for shape in sorted((ROOT / "plans" / "shapes").glob("*.shape")):
