@@ -9,6 +9,8 @@ Exit codes: 0 ok, 1 the job failed (problems found, assembly not verified),
 """
 from __future__ import annotations
 
+import sys
+
 import click
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -445,7 +447,7 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
         raise SystemExit(EXIT_BAD_INPUT)
 
     def progress(items):
-        with click.progressbar(items, label="reach trials", file=click.get_text_stream("stderr")) as bar:
+        with click.progressbar(items, label="reach trials", file=sys.stderr) as bar:
             yield from bar
 
     report = ra.run(n, make, seed=seed, max_rotation=max_rotation, progress=progress)

@@ -173,7 +173,7 @@ def _table(score: dict, pieces: dict[str, str]) -> list[str]:
     for name, p in sorted(score["parts"].items()):
         rows.append(f"{name:5} {pieces.get(name, ''):6} {'yes' if p['in_place'] else 'NO':8} "
                     f"{p['position_error_mm']:9.2f} {p['yaw_error_deg']:8.2f}  "
-                    f"{' '.join(''.join(str(v) for v in c) for c in p['cells'])}")
+                    f"{' '.join('(' + ','.join(str(v) for v in c) + ')' for c in p['cells'])}")
     return rows
 
 
