@@ -133,7 +133,7 @@ class Interpreter:
     def _fail_eval(self, e: EvalError) -> PlanFailure:
         return PlanFailure(self.path, e.span.line, "", e.message, e.span.col)
 
-    def eval(self, e):
+    def evaluate(self, e):
         try:
             return evaluate(e, self._lookup)
         except EvalError as err:
@@ -157,7 +157,7 @@ class Interpreter:
             self.call(s)
         elif isinstance(s, ast.Assign):
             self._tick(s)
-            self.vars[s.target.name.lower()] = self.eval(s.value)
+            self.vars[s.target.name.lower()] = self.evaluate(s.value)
         elif isinstance(s, ast.If):
             self._tick(s)
             if self._truth(s.cond):
@@ -186,7 +186,7 @@ class Interpreter:
             raise AssertionError(f"unknown statement {type(s).__name__}")
 
     def _real(self, e) -> float:
-        v = self.eval(e)
+        v = self.evaluate(e)
         if isinstance(v, Transform):
             raise PlanFailure(self.path, e.span.line, "", "a number is needed, not a transformation", e.span.col)
         return float(v)
@@ -213,7 +213,7 @@ class Interpreter:
                                       f"parameter '{p.name}' is written; it needs a variable", a.span.col)
                 args.append(self._ref(a.name))
             else:
-                args.append(self.eval(a))
+                args.append(self.evaluate(a))
         shown = [jsonable(a) if not isinstance(a, Ref) else
                  {"ref": a.name, "value": jsonable(self.vars.get(a.name.lower()))} for a in args]
         t0 = self.now()
