@@ -101,17 +101,21 @@ def thesis_threshold(hist: np.ndarray, passes: int = 8) -> int:
     return valley(hist, passes).threshold
 
 
+def _normalised(hist: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The histogram as probabilities, and the grey levels they belong to."""
+    p = np.asarray(hist, dtype=np.float64)
+    total = p.sum()
+    if total <= 0:
+        raise ValueError("empty histogram")
+    return p / total, np.arange(p.size, dtype=np.float64)
+
+
 def otsu(hist: np.ndarray) -> int:
     """Otsu's (1979) threshold: the split maximising the between-class variance (§8.2).
 
     Classes are ``[0, T]`` and ``[T+1, 255]``, as in ``cv2.threshold(..., THRESH_OTSU)``.
     """
-    p = np.asarray(hist, dtype=np.float64)
-    total = p.sum()
-    if total <= 0:
-        raise ValueError("empty histogram")
-    p = p / total
-    g = np.arange(p.size, dtype=np.float64)
+    p, g = _normalised(hist)
     w = np.cumsum(p)
     mu = np.cumsum(p * g)
     mt = mu[-1]
@@ -128,12 +132,7 @@ def kittler_illingworth(hist: np.ndarray) -> int:
     minimising J(T) = 1 + 2[P₁ ln σ₁ + P₂ ln σ₂] − 2[P₁ ln P₁ + P₂ ln P₂]; it
     is the Gaussian solution of P₁p₁(T) = P₂p₂(T).
     """
-    p = np.asarray(hist, dtype=np.float64)
-    total = p.sum()
-    if total <= 0:
-        raise ValueError("empty histogram")
-    p = p / total
-    g = np.arange(p.size, dtype=np.float64)
+    p, g = _normalised(hist)
     P1 = np.cumsum(p)
     M1 = np.cumsum(p * g)
     S1 = np.cumsum(p * g * g)
