@@ -61,9 +61,10 @@ FOLLOW_DT = 0.8         #: s between the two pictures head-follow differences (t
 FOLLOW_WAIT = 4.0       #: s head-follow waits for the hand to show moving before it gives up
 MIN_MOTION = 40         #: changed pixels that count as the hand having moved
 FACE_TRIAL = 30.0       #: degrees: hand-face-camera's trial turns either way
-FACE_MAX = 45.0         #: degrees: the most it turns the hand
+FACE_MAX = 90.0         #: degrees: the most it turns the hand (a quarter turn shows the fingers head-on from either side)
 FACE_GOOD = 0.8         #: no turn when the span is already this share of the head-on span
 FACE_MIN = 8.0          #: degrees: a smaller turn is not worth making
+FACE_FLAT = 0.1         #: the squared span varying less than this share over the trials says nothing of the turn
 TRACK_DT = 0.08         #: s per fingertip-tracking cycle (12.5 Hz for small windows, §6.9)
 PX_PER_DEG = 16.0       #: the head's empirical gain: image pixels per degree of pan or tilt (§7.3)
 MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remaining move is smaller
@@ -608,7 +609,9 @@ def _span_or_zero(ctx) -> float:
 def hand_face_camera(ctx) -> float:
     """Why: the camera stays where the RTX stands while the hand goes to parts far to the side; seen from
     45° off head-on the fingertips shrink and, near 90°, hide one behind the other (§4.7's failure).
-    Fitting ``span(φ) = a·cos φ + b·sin φ`` to three trial turns gives the head-on turn atan2(b, a)."""
+    Three trial turns (0, ±30°) fit the squared span (:func:`_face_turn`); when a trial loses the fingertips,
+    three more (±60°, 90°) are made and the fit uses those where they were seen.  A turn of up to 90° is
+    harmless: ``reach`` reports the part's yaw modulo a quarter turn (a cube's top face is square)."""
     hand = ctx.cell.hand
     phis = (0.0, FACE_TRIAL, -FACE_TRIAL)
     spans = []
@@ -618,19 +621,51 @@ def hand_face_camera(ctx) -> float:
         hand.wait()
         at = phi
         spans.append(_span_or_zero(ctx))
+    if min(spans) <= 0.0:
+        # a trial lost the fingertips (one behind the other, or too small): the camera is well off head-on;
+        # look further round, so that the fit has three trials where the tips were seen
+        for phi in (2 * FACE_TRIAL, -2 * FACE_TRIAL, 3 * FACE_TRIAL):
+            hand.rotate(phi - at)
+            hand.wait()
+            at = phi
+            phis += (phi,)
+            spans.append(_span_or_zero(ctx))
     if max(spans) <= 0.0:
         hand.rotate(-at)
         hand.wait()
         raise ModuleFailure("hand-face-camera", "the fingertips are not seen at any of the trial turns")
-    A = np.array([[math.cos(math.radians(f)), math.sin(math.radians(f))] for f in phis])
-    a, b = np.linalg.lstsq(A, np.asarray(spans), rcond=None)[0]
-    best = math.degrees(math.atan2(b, a)) if a > 0 else phis[int(np.argmax(spans))]
-    best = max(-FACE_MAX, min(FACE_MAX, best))
-    if abs(best) < FACE_MIN or spans[0] >= FACE_GOOD * max(float(np.hypot(a, b)), max(spans)):
-        best = 0.0             # already nearly head-on (or the view is steep and the span says little)
+    best = _face_turn(phis, spans)
     hand.rotate(best - at)
     hand.wait()
     return best
+
+
+def _face_turn(phis, spans) -> float:
+    """The turn (degrees, within ±90°) that shows the fingertips head-on, from their spans at trial turns *phis*.
+
+    The image of the fingertip vector (the hand's y axis times the span) seen from elevation ε, at an
+    angle α off head-on, has length S·√(cos²α + sin²ε·sin²α); its square is linear in
+    (1, cos 2φ, sin 2φ) for a turn φ, so three trials fix it and its largest value is at
+    φ = ½·atan2(c₂, c₁).  Unlike a cosine fit, this sees that a camera 90° off head-on (which shows the
+    two ±30° trials alike) wants a quarter turn, and that from overhead no turn is needed.  A trial
+    where the fingertips were not found is left out of the fit.
+    """
+    seen = [(f, sp) for f, sp in zip(phis, spans) if sp > 0.0]
+    if len(seen) < 3:
+        return max(-FACE_MAX, min(FACE_MAX, max(seen, key=lambda t: t[1])[0]))   # too few to fit: the best trial
+    sq = np.asarray([sp for _, sp in seen], float) ** 2
+    A = np.array([[1.0, math.cos(math.radians(2 * f)), math.sin(math.radians(2 * f))] for f, _ in seen])
+    c0, c1, c2 = np.linalg.lstsq(A, sq, rcond=None)[0]
+    amp = float(np.hypot(c1, c2))
+    best = 0.5 * math.degrees(math.atan2(c2, c1))
+    if spans[0] <= 0.0 and amp < FACE_FLAT * max(c0, 1e-9):
+        # seen from nearly overhead the span hardly changes, so the fit is noise; but the untouched hand
+        # lost a fingertip (one behind the other: side-on): the trial furthest round shows them apart
+        best = max((f for f, _ in seen), key=abs)
+    head_on = math.sqrt(max(c0 + amp, 0.0))
+    if abs(best) < FACE_MIN or spans[0] >= FACE_GOOD * max(head_on, max(spans)):
+        return 0.0             # already nearly head-on (or the view is steep and the span says little)
+    return max(-FACE_MAX, min(FACE_MAX, best))
 
 
 # --- the strategy ------------------------------------------------------------------------
