@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.world import World
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 import cv2
 import numpy as np
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 #: Nothing nearer the lens than this (mm) is drawn: it would project badly.
 NEAR = 10.0

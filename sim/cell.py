@@ -23,7 +23,7 @@ from sim.clock import SimClock
 from sim.part import Part
 from sim.world import World
 from somass.devices import Cell
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 
 @dataclass

@@ -28,7 +28,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from sim.camera import look_at, sight
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 #: Pitch is kept short of the vertical, where heading is undefined.
 PITCH_LIMIT = 89.0

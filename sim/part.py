@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 Cell3 = tuple[int, int, int]
 

@@ -23,7 +23,7 @@ from sim import seeds
 from sim.camera import sight
 from sim.cell import SimCell, build
 from sim.cellfile import CellSpec, load
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 #: The test's ranges (§4.7).
 DISTANCE = (540.0, 600.0)   # mm, camera to part

@@ -32,7 +32,7 @@ from sim.rtx import RTXErrors, RTXHead
 from sim.seeds import stream
 from sim.solid import Solid
 from sim.stereo import StereoHead
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,7 @@ import numpy as np
 
 from sim.support import settle
 from sim.world import World
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 POSITION_TOL = 10.0  #: mm (a third of the 30 mm cube)
 YAW_TOL = 5.0       #: degrees

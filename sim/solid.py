@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 #: Materials the renderer knows.  Wood is mid-grey with a large variance and
 #: grain; the cloth is dark and even; the hand is black with white fingertips

@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from sim.head import Aim, Head
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ import cv2
 import numpy as np
 
 from sim.part import Part, split_rotation
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 #: A cube counts as touching a support when their faces are within this (mm).  Parts
 #: differ in size by up to twice the tolerance per level (±0.3 mm each), so a part

@@ -40,7 +40,7 @@ from sim.config import EdgeGeometry, HandGeometry, Physics, RegraspTable
 from sim.part import Part, split_rotation
 from sim.solid import Solid
 from sim.support import Surface, settle, tip_over
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 MAX_LEVELS = 31
 #: A part faster than this (mm/s) is still moving.

@@ -12,7 +12,7 @@ sensor advances the cell's clock by the sensor's period and lets the physics
 catch up, so "move the hand while the camera follows it" is a plain loop.
 
 Frames and units: lengths in mm, angles in degrees.  Locations are
-:class:`~somass.lang.values.Transform` in the assembly robot's base frame
+:class:`~somass.geometry.Transform` in the assembly robot's base frame
 (x, y on the table, z up, the table top at z = 0).
 """
 from __future__ import annotations
@@ -22,7 +22,7 @@ from typing import Mapping, Protocol, runtime_checkable
 
 import numpy as np
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 
 @runtime_checkable

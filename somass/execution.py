@@ -6,7 +6,7 @@ this module only a :class:`somass.devices.Cell`.
 
 Two readings of a plan's yaws (docs/module-arguments.md):
 
-* **right-handed** — the shared :class:`~somass.lang.values.Transform`:
+* **right-handed** — the shared :class:`~somass.geometry.Transform`:
   ``RZ(a)`` turns the hand anticlockwise seen from above.  The somass planner
   writes its plans this way, and marks them with a ``; somass-target:``
   header.

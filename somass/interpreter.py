@@ -25,7 +25,7 @@ from somass.context import Context
 from somass.lang import ast
 from somass.lang.errors import Span
 from somass.lang.evaluate import EvalError, evaluate, truth
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.registry import ModuleFailure, Ref, Registry, default_registry
 
 

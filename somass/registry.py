@@ -244,7 +244,7 @@ _DEFAULT = Registry()
 #: The module families, imported on demand.  Each family file registers its
 #: modules with ``@behaviour`` into the default registry.
 FAMILIES: tuple[str, ...] = (
-    "somass.modules.somass",
+    "somass.modules.sensorless",
     "somass.modules.single",
     "somass.vision.ground",
 )

@@ -10,7 +10,7 @@ import tomllib
 from pathlib import Path
 
 from sim.solid import Solid
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 ROOT = Path(__file__).resolve().parents[1]
 CELL = ROOT / "plans" / "cells" / "default.toml"

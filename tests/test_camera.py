@@ -7,7 +7,7 @@ import pytest
 from camera_fake import cell_spec
 from sim.camera import PinholeCamera, aimed, look_at, sight
 from sim.optics import OpticsError, parse
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 # A camera at (0, -1000, 500) looking along +y, level: image right = +x, image down = -z.
 LEVEL = PinholeCamera(look_at((0.0, -1000.0, 500.0), (0.0, 0.0, 500.0)), 900.0, (512, 512))

@@ -2,7 +2,7 @@
 
 The strongest test here is an *ideal executor* written in the test itself: it
 reads the emitted plan's lines, applies docs/module-arguments.md's meanings
-with the shared :class:`~somass.lang.values.Transform` (not the planner's own
+with the shared :class:`~somass.geometry.Transform` (not the planner's own
 rotation code), and checks that every part ends up on the cells the
 ``somass-target`` header names, that every grasp it performs is possible (no
 cube on the palm side, none where a finger goes), and that every regrasp
@@ -21,7 +21,7 @@ import pytest
 from click.testing import CliRunner
 
 from somass.cli import cli
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.planner.cellfile import default_cell_path, load_planner_cell
 from somass.planner.emit import TARGET_PREFIX, emit
 from somass.planner.plan import REASONS, plan_figure

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.planner.cellfile import default_cell_path, load_planner_cell
 from somass.planner.shape import load_shape
 

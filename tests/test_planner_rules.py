@@ -108,7 +108,7 @@ def test_regrasp_depth(turn, grasped, regrasps):
     """``ell`` has no rotational symmetry, so its orientation is unambiguous; the target is built with Transform."""
     import numpy as np
 
-    from somass.lang.values import Transform
+    from somass.geometry import Transform
 
     m = np.rint(getattr(Transform, turn[:2].lower())(float(turn[3:-1])).matrix[:3, :3]).astype(int)
     target = [tuple(int(v) for v in m @ np.array(c)) for c in ELL]

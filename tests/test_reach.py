@@ -11,7 +11,7 @@ import pytest
 from sim.reach_setup import trial, truth, with_camera
 from sim.cellfile import load
 from somass.context import Context
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.modules import single as S
 from somass.registry import ModuleFailure, Ref
 

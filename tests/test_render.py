@@ -10,7 +10,7 @@ from sim.camera import PinholeCamera, aimed
 from sim.render import ALBEDO, Lamp, Renderer, Sensor, grey
 from sim.rig import attach
 from sim.solid import Solid
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 # A view down at 45° onto a few cubes, the lamp to one side: long shadows on the cloth.
 VIEW = PinholeCamera(aimed((0.0, 0.0, 0.0), 700.0, 90.0, 45.0), 900.0, (512, 512))

@@ -14,7 +14,7 @@ from sim.part import ROTATIONS, Part, split_rotation
 from sim.score import Target, score
 from sim.seeds import stream
 from sim.world import World, levels_mask
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 BAR = ((0, 0, 0), (1, 0, 0))          # two cubes along x
 ELL = ((0, 0, 0), (1, 0, 0), (0, 0, 1))
@@ -175,7 +175,7 @@ def test_error_parameters_are_drawn_per_seed():
 
 def _sweep_and_pick(seed):
     from somass.context import Context
-    from somass.modules import somass as m
+    from somass.modules import sensorless as m
 
     c = build(None, seed, cameras=False)
     ctx = Context(c.devices)

@@ -10,8 +10,8 @@ import pytest
 
 from sim.cell import build
 from somass.context import Context
-from somass.lang.values import Transform
-from somass.modules import somass as m
+from somass.geometry import Transform
+from somass.modules import sensorless as m
 from somass.registry import ModuleFailure, Ref, default_registry
 
 RZ = Transform.rz

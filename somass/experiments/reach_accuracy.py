@@ -26,7 +26,7 @@ import numpy as np
 
 from somass.context import Context
 from somass.devices import Cell
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.registry import ModuleFailure
 
 #: The thesis's figures (§4.7, figure 4-14).  Its sds are population sds (numpy's ddof=0).

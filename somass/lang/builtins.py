@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.registry import Kind
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Mapping
 
 from somass.lang.errors import Diagnostic, PlanError, Span
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.registry import Kind
 
 #: Constants a cell file may define, and their kinds.

@@ -1,7 +1,7 @@
 """Our own small expression evaluator (DESIGN §4: never Python's ``eval``).
 
 It walks the AST: reals are floats, transformations are
-:class:`~somass.lang.values.Transform` (mm, degrees), ``:`` is composition.
+:class:`~somass.geometry.Transform` (mm, degrees), ``:`` is composition.
 A type or domain error is an :class:`EvalError` carrying the span, which the
 interpreter turns into a plan failure at that line.
 """
@@ -12,7 +12,7 @@ from typing import Callable
 from somass.lang import ast
 from somass.lang.builtins import CONSTANTS, function
 from somass.lang.errors import Span
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 
 class EvalError(Exception):

@@ -27,7 +27,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.modules import single_motion as _mo
 from somass.modules import single_servo as sv
 from somass.modules.single_views import (ImageEdge, PartView, ReachResult, Servo, Tips, top_edges, track_window,

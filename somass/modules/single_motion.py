@@ -9,7 +9,7 @@ Their specifications are registered in ``somass.modules.single``.
 """
 from __future__ import annotations
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 
 def hand_move_to(ctx, loc: Transform) -> None:

@@ -13,8 +13,8 @@ import time
 
 from sim.cell import build
 from somass.context import Context
-from somass.lang.values import Transform
-from somass.modules import somass as m
+from somass.geometry import Transform
+from somass.modules import sensorless as m
 
 RZ = Transform.rz
 SWEEPS = {"b1": (RZ(90), -0.5, 1.5, RZ(0), -0.5, 0.5), "b2": (RZ(90), -0.5, 2.5, RZ(0), -0.5, 0.5),

@@ -53,8 +53,8 @@ def run_one(plan: Path, seed: int, disturbance) -> tuple[bool, float, float, str
 
 def _pat(ctx, origin, xmax: float, ymax: float, tol: float = 1.0) -> None:
     """The experimental pat: the edge pushes the bottom layer from +x to x = xmax + tol, then from +y."""
-    from somass.lang.values import Transform
-    from somass.modules import somass as m
+    from somass.geometry import Transform
+    from somass.modules import sensorless as m
 
     arm, gripper, edge = m._devices(ctx, "pat", edge=True)
     gripper.open()

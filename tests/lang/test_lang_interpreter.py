@@ -7,7 +7,7 @@ from somass.context import Context
 from somass.devices import Cell
 from somass.interpreter import Interpreter, PlanFailure
 from somass.lang.parser import parse
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.registry import ModuleFailure, NotImplementedYet, Registry, behaviour, default_registry, param
 
 

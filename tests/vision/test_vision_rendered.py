@@ -14,7 +14,7 @@ import pytest
 
 sim_cell = pytest.importorskip("sim.cell")
 
-from somass.lang.values import Transform  # noqa: E402
+from somass.geometry import Transform  # noqa: E402
 from somass.vision.fingertips import find_fingertips  # noqa: E402
 from somass.vision.marker import find_hand_marker  # noqa: E402
 from somass.vision.motion import find_moving  # noqa: E402

@@ -6,7 +6,7 @@ import pytest
 
 from somass.lang.evaluate import evaluate
 from somass.lang.parser import parse
-from somass.lang.values import Transform
+from somass.geometry import Transform
 
 C, S = math.cos(math.radians(30)), math.sin(math.radians(30))
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from somass.lang.values import Transform
+from somass.geometry import Transform
 from somass.registry import ModuleFailure, behaviour, param
 
 _FAMILY = "somass"

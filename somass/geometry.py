@@ -1,4 +1,8 @@
-"""Values of the plan language: reals and transformations (DESIGN §4).
+"""Geometry shared by the software and the cell: reals and transformations.
+
+This is not a language concept: plans, behavioural modules, the planner and
+the simulated cell all speak in these values, so they live apart from
+``somass/lang/`` and ``sim/`` may import them (docs/architecture.md).
 
 A *transformation* is a rigid motion in SE(3), lengths in millimetres and
 angles in degrees, as VAL-II locations are.  Plans compose them with ``:``
