@@ -22,7 +22,7 @@ from sim.cellfile import CellSpec, load
 from sim.clock import SimClock
 from sim.part import Part
 from sim.world import World
-from somass.devices import Cell
+from somass.devices import Cell, HandShape
 from somass.geometry import Transform
 
 
@@ -94,6 +94,8 @@ def build(cell: str | Path | CellSpec | None = None, seed: int = 0,
         clock=SimClock(world), hand=arm, gripper=gripper, edge=edge,
         head=getattr(rig, "head", None), camera=getattr(rig, "camera", None),
         left=getattr(rig, "left", None), right=getattr(rig, "right", None),
-        locations=locations, constants=constants,
+        name=spec.name, locations=locations, constants=constants,
+        hand_shape=HandShape(open_width=spec.hand.open_width, finger_thickness=spec.hand.finger_thickness,
+                             finger_width=spec.hand.finger_width, tip_length=spec.hand.tip_length),
     )
     return SimCell(spec, seed, world, devices, locations, constants, rig)

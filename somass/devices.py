@@ -17,8 +17,9 @@ Frames and units: lengths in mm, angles in degrees.  Locations are
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Mapping, Protocol, runtime_checkable
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any, Iterable, Mapping, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -107,7 +108,8 @@ class Edge(Protocol):
     (docs/module-arguments.md, ``zpatget``).
     """
 
-    length: float  #: mm
+    length: float     #: mm, along the hand's y axis
+    thickness: float  #: mm, along the hand's x axis: the pushing direction (``zpatget`` stops this far short of a face)
 
     def lower(self) -> None:
         """Lower the edge to the table (it then sweeps when the hand moves)."""
@@ -169,22 +171,181 @@ class Camera(Protocol):
 
 
 @dataclass(frozen=True)
+class HandShape:
+    """The nominal geometry of the manipulator's hand, as the cell file's ``[hand]`` gives it (§4.3).
+
+    Modules built for this hand read its size from here, not from constants
+    of their own: where the fingertip centres are (the jaw opening plus
+    ``finger_thickness`` apart), how tall the white tips are (the tool point
+    is at their middle), how wide they are.  Nominal values only: the real
+    hand may differ, as a real one would.
+    """
+
+    open_width: float = 60.0       #: mm between the inner faces of the open jaw
+    finger_thickness: float = 8.0  #: mm, along the jaw's closing axis
+    finger_width: float = 20.0     #: mm, across it (the white tip's width along the hand's x axis)
+    tip_length: float = 16.0       #: mm, the white fingertip's height, centred on the tool point
+
+
+class MissingDevice(LookupError):
+    """A module asked the cell for a device it does not have.
+
+    The message names the cell, the kind of device and the name asked for,
+    and lists what the cell has, e.g. ``the cell 'reach' has no camera 'eye'
+    (it has: left, right)``.  It is a bad-cell error for the plan's author
+    (the cell does not suit the module), not a bug of the module.
+    """
+
+    def __init__(self, cell: str, kind: str, name: str | None, have: Iterable[str] = (), detail: str | None = None):
+        self.cell, self.kind, self.name = cell, kind, name
+        self.have = tuple(sorted(have))
+        what = f"{kind} {name!r}" if name is not None else f"{kind}"
+        if detail is None:
+            detail = f"it has: {', '.join(self.have)}" if self.have else "it has none"
+        super().__init__(f"the cell {cell!r} has no {what} ({detail})")
+
+
+_NO_DEVICES: Mapping[str, Any] = MappingProxyType({})
+
+
+@dataclass(frozen=True, init=False)
 class Cell:
-    """The named devices of a work cell and the plan's nominal locations.
+    """The named devices of a work cell and the plan's nominal locations (DESIGN §5; thesis §4.3, §5.1, §6.2).
+
+    Devices, by role and by name:
+
+    * ``hand`` (:class:`Arm`), ``gripper`` and ``edge`` (optional): the
+      manipulator, whichever robot it is (the Adept in chapter 4, the RTX in
+      chapters 5 and 6);
+    * ``heads``: the robots carrying cameras, by name (``"rtx"``, ``"stereo"``);
+    * ``cameras``: every camera, by name, carried or fixed (``"eye"``,
+      ``"left"``, ``"right"``);
+    * ``carriers``: camera name → the name of the head that carries it (a
+      fixed camera has no entry);
+    * ``primary``: the camera a single-camera module uses when it names none
+      (chapter 4's "the camera", on the RTX), or None.
+
+    A module should reach devices through :class:`somass.context.Context`'s
+    accessors (``ctx.camera()``, ``ctx.head_of()`` …), which raise
+    :class:`MissingDevice` by name when the cell lacks one.
 
     ``locations`` seeds the plan's symbol table (``b1.get`` … ``b7.get``,
     ``centre``, ``table``); ``constants`` holds the cell's nominal numbers
-    (``cube``, ``gap``, ``drop`` …).  These are the *nominal* values a planner
-    or a programmer would know, never where things really are.
+    (``cube``, ``gap``, ``drop``); ``hand_shape`` the hand's nominal size.
+    These are the *nominal* values a planner or a programmer would know,
+    never where things really are.
+
+    For the transition from the single-rig cell, the keywords ``head``,
+    ``camera``, ``left`` and ``right`` are still accepted (a carried camera
+    ``camera`` = ``"eye"`` on head ``"rtx"``, and the stereo head's two
+    cameras on head ``"stereo"``), and read back as properties.
     """
 
     clock: Clock
     hand: Arm
     gripper: Gripper
-    edge: Edge | None = None
-    head: CameraHead | None = None
-    camera: Camera | None = None
-    left: Camera | None = None
-    right: Camera | None = None
-    locations: Mapping[str, Transform] = field(default_factory=dict)
-    constants: Mapping[str, float] = field(default_factory=dict)
+    edge: Edge | None
+    heads: Mapping[str, CameraHead]
+    cameras: Mapping[str, Camera]
+    carriers: Mapping[str, str]
+    primary: str | None
+    name: str
+    hand_shape: HandShape
+    locations: Mapping[str, Transform]
+    constants: Mapping[str, float]
+
+    def __init__(self, clock: Clock, hand: Arm, gripper: Gripper, edge: Edge | None = None, *,
+                 heads: Mapping[str, CameraHead] | None = None, cameras: Mapping[str, Camera] | None = None,
+                 carriers: Mapping[str, str] | None = None, primary: str | None = None, name: str = "cell",
+                 hand_shape: HandShape | None = None,
+                 locations: Mapping[str, Transform] | None = None, constants: Mapping[str, float] | None = None,
+                 head: CameraHead | None = None, camera: Camera | None = None,
+                 left: Camera | None = None, right: Camera | None = None):
+        heads_d = dict(heads or {})
+        cams_d = dict(cameras or {})
+        carry_d = dict(carriers or {})
+        if head is not None:
+            heads_d.setdefault(PRIMARY_HEAD, head)
+        if camera is not None:
+            cams_d.setdefault(PRIMARY_CAMERA, camera)
+            if head is not None:
+                carry_d.setdefault(PRIMARY_CAMERA, PRIMARY_HEAD)
+            if primary is None:
+                primary = PRIMARY_CAMERA
+        for side, cam in (("left", left), ("right", right)):
+            if cam is not None:
+                cams_d.setdefault(side, cam)
+                carry_d.setdefault(side, STEREO_HEAD)
+        for cam, carrier in carry_d.items():
+            if cam not in cams_d:
+                raise ValueError(f"carriers names a camera {cam!r} the cell does not have")
+        if primary is not None and primary not in cams_d:
+            raise ValueError(f"the primary camera {primary!r} is not one of the cell's cameras")
+        set_ = object.__setattr__
+        set_(self, "clock", clock)
+        set_(self, "hand", hand)
+        set_(self, "gripper", gripper)
+        set_(self, "edge", edge)
+        set_(self, "heads", MappingProxyType(heads_d))
+        set_(self, "cameras", MappingProxyType(cams_d))
+        set_(self, "carriers", MappingProxyType(carry_d))
+        set_(self, "primary", primary)
+        set_(self, "name", name)
+        set_(self, "hand_shape", hand_shape if hand_shape is not None else HandShape())
+        set_(self, "locations", locations if locations is not None else {})
+        set_(self, "constants", constants if constants is not None else {})
+
+    # --- look-ups that name what is missing ---------------------------------
+    def camera_named(self, name: str | None = None) -> Camera:
+        """The camera *name*, or the primary camera when *name* is None; :class:`MissingDevice` if none."""
+        key = self.primary if name is None else name
+        if key is None or key not in self.cameras:
+            raise MissingDevice(self.name, "camera" if name is not None else "primary camera", name, self.cameras)
+        return self.cameras[key]
+
+    def head_named(self, name: str) -> CameraHead:
+        """The camera head *name*; :class:`MissingDevice` if the cell has none by that name."""
+        if name not in self.heads:
+            raise MissingDevice(self.name, "camera head", name, self.heads)
+        return self.heads[name]
+
+    def carrier_of(self, camera: str | None = None) -> CameraHead:
+        """The head carrying camera *camera* (the primary when None); :class:`MissingDevice` if it is fixed."""
+        key = self.primary if camera is None else camera
+        self.camera_named(key)
+        head = self.carriers.get(key) if key is not None else None
+        if head is None or head not in self.heads:
+            heads = ", ".join(sorted(self.heads)) or "none"
+            raise MissingDevice(self.name, f"head carrying the camera {key!r}", None, self.heads,
+                                detail=f"that camera is fixed; its heads: {heads}")
+        return self.heads[head]
+
+    # --- the single-rig names, kept while modules move to the accessors ----------
+    @property
+    def head(self) -> CameraHead | None:
+        """The head carrying the primary camera, or None (compatibility: use ``Context.head_of()``)."""
+        if self.primary is None:
+            return self.heads.get(PRIMARY_HEAD)
+        name = self.carriers.get(self.primary)
+        return self.heads.get(name) if name is not None else None
+
+    @property
+    def camera(self) -> Camera | None:
+        """The primary camera, or None (compatibility: use ``Context.camera()``)."""
+        return self.cameras.get(self.primary) if self.primary is not None else None
+
+    @property
+    def left(self) -> Camera | None:
+        """The camera named ``left``, or None (compatibility: use ``Context.camera("left")``)."""
+        return self.cameras.get("left")
+
+    @property
+    def right(self) -> Camera | None:
+        """The camera named ``right``, or None (compatibility: use ``Context.camera("right")``)."""
+        return self.cameras.get("right")
+
+
+#: The names the single-rig keywords map to: chapter 4's RTX and its camera, chapter 6's stereo head.
+PRIMARY_HEAD = "rtx"
+PRIMARY_CAMERA = "eye"
+STEREO_HEAD = "stereo"
