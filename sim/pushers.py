@@ -1,0 +1,240 @@
+"""The kinematic pushers: the two fingers and the sweeping edge (docs/architecture.md, "The simulated cell").
+
+The pushers are kinematic pymunk bodies driven by velocity, so pymunk sees
+them move and the contacts are real.  A pusher is driven only while it is
+within reach of a part sharing its contact level; elsewhere it is simply put
+where the hand has it, and while no pusher can reach any part the world takes
+its steps ``Physics.coarse`` at a time (:meth:`Pushers._contact_possible`),
+which is where most of the simulation's speed comes from.
+
+This is a mixin of :class:`sim.world.World`: the state it keeps is declared
+below and made by :meth:`Pushers._init_pushers`; the hand's pose and jaw it
+reads are the world's (and :mod:`sim.jaw`'s).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+
+from sim.config import EdgeGeometry, HandGeometry, Physics
+from sim.contact import CONTACT_MARGIN, box, levels_mask
+from sim.part import Part
+from sim.solid import Solid
+from somass.geometry import Transform
+
+#: How far beyond ``CONTACT_MARGIN`` (mm) a part still counts as near a pusher: it is kept awake while pressed.
+NEAR_MARGIN = 20.0
+#: Finger footprints remembered per (wrist pitch, jaw width) before the cache is emptied.
+FOOTPRINT_CACHE = 64
+
+
+@dataclass
+class _Pusher:
+    body: pymunk.Body
+    shape: pymunk.Poly
+    dims: tuple[float, float] = (0.0, 0.0)
+    lo: float = 0.0
+    hi: float = 0.0
+    active: bool = False
+    speed: float = 0.0        #: mm/s it moved at in the last step
+    gap: float = math.inf     #: mm to the nearest part sharing its level
+    close: tuple = ()         #: the parts within reach of it at the last step
+
+
+def _finger_extents(hg: HandGeometry, pitch: float, jaw_width: float) -> list[tuple[float, ...]]:
+    """Per finger, in the hand's yaw frame: centre (u, v), height range (lo, hi), footprint (w, t).
+
+    The extents of the finger's box once the wrist is pitched by *pitch*
+    (radians), so a side grasp lays the finger's length on the table plane.
+    """
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    rot = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+    out = []
+    for side in (-1.0, 1.0):
+        y0 = side * (jaw_width / 2 + hg.finger_thickness / 2)
+        xs = (-hg.finger_width / 2, hg.finger_width / 2)
+        ys = (y0 - hg.finger_thickness / 2, y0 + hg.finger_thickness / 2)
+        zs = (-hg.tip_length / 2, hg.finger_length - hg.tip_length / 2)
+        local = np.array([[x, y, z] for x in xs for y in ys for z in zs])
+        pts = local @ rot.T
+        lo_, hi_ = pts.min(axis=0), pts.max(axis=0)
+        out.append(((lo_[0] + hi_[0]) / 2, (lo_[1] + hi_[1]) / 2, lo_[2], hi_[2],
+                    hi_[0] - lo_[0], hi_[1] - lo_[1]))
+    return out
+
+
+class Pushers:
+    """Where the hand puts the fingers and the edge, and whether they may touch a part."""
+
+    parts: dict[str, Part]
+    physics: Physics
+    hand_geometry: HandGeometry
+    edge_geometry: EdgeGeometry
+    space: pymunk.Space
+    hand_pose: Transform
+    jaw_width: float
+    edge_down: bool
+    speed_hint: float
+    _pcache: dict[str, tuple[float, int]]
+    _awake: set[str]
+    _moved: set[str]
+    _fingers: list[_Pusher]
+    _edge: _Pusher | None
+    _fcache: dict
+    _close: list[str]
+    jaw_moving: bool   # a property of the jaw (sim.jaw)
+
+    def _init_pushers(self) -> None:
+        ph = self.physics
+        self._fcache = {}
+        self._close = []
+        self.speed_hint = 0.0           # mm/s the hand may move at (the arm sets it)
+        self.edge_down = False
+        hg = self.hand_geometry
+        self._fingers = [self._make_pusher(box(hg.finger_width, hg.finger_thickness), ph.mu_finger) for _ in range(2)]
+        eg = self.edge_geometry
+        self._edge = self._make_pusher(box(eg.thickness, eg.length), ph.mu_part) if eg.fitted else None
+
+    def _make_pusher(self, verts, mu: float) -> _Pusher:
+        body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        shape = pymunk.Poly(body, verts)
+        shape.friction = mu
+        shape.filter = pymunk.ShapeFilter(categories=0, mask=0)
+        self.space.add(body, shape)
+        xs = [v[0] for v in verts]
+        ys = [v[1] for v in verts]
+        return _Pusher(body, shape, (max(xs) - min(xs), max(ys) - min(ys)))
+
+    def _finger_boxes(self) -> list[Solid]:
+        """The two fingers (upper part and white tip) in the world, as solids."""
+        hg = self.hand_geometry
+        out = []
+        for side in (-1, 1):
+            y = side * (self.jaw_width / 2 + hg.finger_thickness / 2)
+            up_len = hg.finger_length - hg.tip_length
+            upper = self.hand_pose @ Transform.trans(0, y, hg.tip_length / 2 + up_len / 2)
+            tip = self.hand_pose @ Transform.trans(0, y, 0)
+            out.append(Solid(upper, (hg.finger_width, hg.finger_thickness, up_len), "finger", "finger"))
+            out.append(Solid(tip, (hg.finger_width, hg.finger_thickness, hg.tip_length), "fingertip", "finger"))
+        return out
+
+    def _finger_geometry(self) -> list[tuple[float, float, float, float, float, float]]:
+        """Per finger: world centre (x, y), height range (lo, hi), footprint (w across, t along the jaw).
+
+        The footprint is the finger's extent in the hand's yaw frame, so a
+        pitched wrist (side grasp) lays the finger's length on the table plane.
+        """
+        m = self.hand_pose.matrix
+        pitch = math.atan2(-m[2, 0], m[2, 2])
+        key = (round(pitch, 9), self.jaw_width)
+        cached = self._fcache.get(key)
+        if cached is None:
+            cached = _finger_extents(self.hand_geometry, pitch, self.jaw_width)
+            if len(self._fcache) > FOOTPRINT_CACHE:
+                self._fcache.clear()
+            self._fcache[key] = cached
+        cy, sy = m[0, 0] / max(1e-12, math.hypot(m[0, 0], m[1, 0])), m[1, 0] / max(1e-12, math.hypot(m[0, 0], m[1, 0]))
+        if abs(m[2, 0]) > 0.999:  # pitched to ±90: yaw from the hand's y axis
+            cy, sy = m[1, 1], -m[0, 1]
+        tx, ty, tz = m[0, 3], m[1, 3], m[2, 3]
+        return [(tx + cy * u - sy * v, ty + sy * u + cy * v, tz + lo, tz + hi, w, t) for (u, v, lo, hi, w, t) in cached]
+
+    def _pusher_targets(self) -> list[tuple[_Pusher, float, float, float, float, float, bool]]:
+        """Where the hand puts each pusher now: (pusher, x, y, angle, lo, hi, in use)."""
+        ph = self.physics
+        yaw = math.radians(self.hand_pose.yaw)
+        out = []
+        for pusher, (x, y, lo, hi, w, t) in zip(self._fingers, self._finger_geometry()):
+            if abs(w - pusher.dims[0]) > 1e-6 or abs(t - pusher.dims[1]) > 1e-6:
+                old = pusher.shape.filter
+                self.space.remove(pusher.shape)
+                pusher.shape = pymunk.Poly(pusher.body, box(w, t))
+                pusher.shape.friction = ph.mu_finger
+                pusher.shape.filter = old
+                pusher.dims = (w, t)
+                self.space.add(pusher.shape)
+            out.append((pusher, x, y, yaw, lo, hi, True))
+        if self._edge is not None:
+            eg = self.edge_geometry
+            x, y, z = self.hand_pose.position
+            lo = max(eg.clearance, z - eg.stroke + eg.clearance) if self.edge_down else z + eg.lifted
+            out.append((self._edge, x, y, yaw, lo, lo + eg.height, self.edge_down))
+        return out
+
+    def _update_pushers(self, dt: float) -> bool:
+        """Move the kinematic pushers to where the hand now is; True if one may touch a part this step.
+
+        A pusher is driven by velocity (so pymunk sees it move) only while it
+        is within reach of a part that shares its level; elsewhere it is
+        simply put where the hand has it.
+        """
+        touching = False
+        for pusher, x, y, ang, lo, hi, on in self._pusher_targets():
+            touching |= self._drive(pusher, x, y, ang, lo, hi, on, dt)
+        return touching
+
+    def _drive(self, p: _Pusher, x: float, y: float, ang: float, lo: float, hi: float, on: bool, dt: float) -> bool:
+        mask = levels_mask(lo, hi, self.physics.level) if on else 0
+        p.lo, p.hi = lo, hi
+        if p.shape.filter.mask != mask:
+            p.shape.filter = pymunk.ShapeFilter(categories=mask, mask=mask)
+        b = p.body
+        pos = b.position
+        da = (ang - b.angle + math.pi) % (2 * math.pi) - math.pi
+        if dt > 0:
+            p.speed = (math.hypot(x - pos.x, y - pos.y) + abs(da) * max(p.dims) / 2) / dt
+        p.gap = self._gap(x, y, ang, p.dims, mask) if mask else math.inf
+        p.close = tuple(self._close) if mask else ()
+        p.active = dt > 0 and p.gap < CONTACT_MARGIN + p.speed * dt
+        if p.active:
+            self._awake.update(p.close)
+            self._moved.update(p.close)
+            b.velocity = ((x - pos.x) / dt, (y - pos.y) / dt)
+            b.angular_velocity = da / dt
+        else:
+            b.position = (x, y)
+            b.angle = ang
+            b.velocity = (0.0, 0.0)
+            b.angular_velocity = 0.0
+        return p.active
+
+    def _gap(self, x: float, y: float, ang: float, dims: tuple[float, float], mask: int) -> float:
+        """Distance (mm) from a pusher's rectangle to the nearest part sharing its level (bounding circles)."""
+        c, s = math.cos(ang), math.sin(ang)
+        hw, ht = dims[0] / 2, dims[1] / 2
+        best = math.inf
+        close = []
+        parts = self.parts
+        hypot = math.hypot
+        for name, (radius, levels) in self._pcache.items():
+            if not levels & mask:
+                continue
+            p = parts[name]
+            dx, dy = p.x - x, p.y - y
+            ex = abs(c * dx + s * dy) - hw
+            ey = abs(-s * dx + c * dy) - ht
+            g = hypot(ex if ex > 0.0 else 0.0, ey if ey > 0.0 else 0.0) - radius
+            if g < CONTACT_MARGIN + NEAR_MARGIN:
+                close.append(name)
+            if g < best:
+                best = g
+        self._close = close
+        return best
+
+    def _contact_possible(self, horizon: float) -> bool:
+        """Could a pusher reach a part within *horizon* seconds, at the speed it may move?"""
+        v = self.speed_hint + (2.0 * self.hand_geometry.finger_speed if self.jaw_moving else 0.0)
+        for pusher, x, y, ang, lo, hi, on in self._pusher_targets():
+            mask = levels_mask(lo, hi, self.physics.level) if on else 0
+            if mask and self._gap(x, y, ang, pusher.dims, mask) < CONTACT_MARGIN + NEAR_MARGIN + max(v, pusher.speed) * horizon:
+                return True
+        return False
+
+    def _wake_pressed(self) -> None:
+        """Anything a pusher is pressing on stays awake while it presses."""
+        for pusher in list(self._fingers) + ([self._edge] if self._edge is not None else []):
+            if pusher.active:
+                self._awake.update(pusher.close)
