@@ -2,15 +2,18 @@
 
 The grammar is kept apart from the code, in ``grammar/`` at the top of the
 checkout (DESIGN §3), and is shipped inside the wheel as the data package
-``somass.grammar`` so that a non-editable install finds it.
+``somass.grammar`` so that a non-editable install finds it.  The bundled
+plans, figures and cells (``plans/``) ship the same way, as
+``somass.data.plans``; ``somass/data/__init__.py`` finds them there.
 """
 from setuptools import find_packages, setup
 
 setup(
     packages=find_packages(include=["somass", "somass.*", "sim", "sim.*"]) + ["somass.grammar", "somass.data.plans"],
     package_dir={"somass.grammar": "grammar", "somass.data.plans": "plans"},
-    package_data={"somass.grammar": ["*.lark"], "somass": ["data/**/*"],
-                  # the example plans, cells and shapes, so an installed somass finds them (issue 2)
-                  "somass.data.plans": ["*.txt", "*.plan", "cells/*.toml", "shapes/*.shape", "**/*.txt"]},
+    package_data={"somass.grammar": ["*.lark"],
+                  # the bundled plans, their index, cells and shapes: somass.data finds them here, always
+                  "somass.data.plans": ["*.txt", "*.plan", "*.v2", "index.toml", "cells/*.toml",
+                                        "shapes/*.shape"]},
     include_package_data=True,
 )

@@ -266,19 +266,36 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
 # --- execution: run (issue 5) -----------------------------------------------
 
 
+def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, frames: str | None,
+                 video: str | None, fps: float, disturbance: tuple[float, float] | None = None,
+                 faults=None):
+    """Build the simulated cell for one run: the :class:`somass.run.session.OpenSession` of the pipeline.
+
+    A module-level function, so that a process pool can pickle it by
+    reference (``somass.run.run_trial``).  *faults*, when not None, is
+    passed on to the simulator's session as ``faults=``.
+    """
+    from sim.session import open_session as open_sim_session
+
+    extra = {} if faults is None else {"faults": faults}
+    return open_sim_session(cell, seed, header, shape_cells, frames, video, fps, disturbance=disturbance, **extra)
+
+
 def _disturbance_option(value: str | None) -> tuple[float, float] | None:
-    """``--disturbance XY,YAW``: two finite numbers >= 0 (mm, degrees)."""
+    """``--disturbance XY,YAW``: two finite numbers >= 0 (mm, degrees), in the range a cell honours."""
     if value is None:
         return None
-    import math
+    from somass.run import RunError
+    from somass.run.options import check_disturbance
 
     try:
         xy, yaw = (float(v) for v in value.split(","))
     except ValueError:
         raise click.BadParameter(f"{value!r}: write XY,YAW (mm, degrees), e.g. 30,40") from None
-    if not (math.isfinite(xy) and math.isfinite(yaw)) or xy < 0 or yaw < 0:
-        raise click.BadParameter(f"{value!r}: both ranges must be finite numbers >= 0")
-    return (xy, yaw)
+    try:
+        return check_disturbance(xy, yaw)
+    except RunError as exc:
+        raise click.BadParameter(f"{value!r}: {str(exc).split('error: ', 1)[-1]}") from None
 
 
 @cli.command("run")
@@ -311,20 +328,25 @@ def run_cmd(plan: str, cell: str | None, seed: int, shape: str | None, as_json: 
     Exit 0 for a verified assembly (or a plan without a target that ran
     without error), 1 when the assembly failed or a module failed, 2 on bad input.
     """
-    from sim.session import open_session
-    from somass.execution import RunError, run_plan_file
+    from somass.run import RunError, prepare, run_prepared
+    from somass.run.progress import BoundedLines
+    from somass.run.text import result_lines
 
+    progress = BoundedLines(click.echo)
     try:
-        summary = run_plan_file(plan, open_session, cell=cell, seed=seed, shape=shape, trace=trace, frames=frames,
-                                video=video, fps=fps, yaw=yaw, disturbance=disturbance, echo=click.echo)
+        prepared = prepare(plan, cell=cell, seed=seed, shape=shape, trace=trace, frames=frames, video=video,
+                           fps=fps, yaw=yaw, disturbance=disturbance)
+        rep = run_prepared(prepared, open_session, progress)
     except RunError as exc:
         click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
+    for row in progress.finish() + result_lines(rep):
+        click.echo(row)
     if as_json:
         import json
 
-        click.echo(json.dumps(summary, sort_keys=True))
-    raise SystemExit(EXIT_OK if summary["ok"] else EXIT_FAILED)
+        click.echo(json.dumps(rep.to_json(), sort_keys=True))
+    raise SystemExit(EXIT_OK if rep.ok else EXIT_FAILED)
 
 # --- vision (issue 6) --------------------------------------------------------
 

@@ -1,28 +1,24 @@
-"""Finding the example plans: ``plans/`` in the current folder, else the copy bundled with somass.
+"""Collecting plan files for ``somass check``: the paths given, else the bundled plans.
 
-A non-editable install ships the checkout's ``plans/`` folder as
-``somass/data/plans`` (setup.py), so ``somass check`` with no argument works
-from anywhere.
+Where the bundled data is, and what a bare name means, is decided in
+:mod:`somass.data` alone; this module only walks folders.  A ``plans/``
+folder in the working directory is never consulted implicitly.
 """
 from __future__ import annotations
 
 from pathlib import Path
 
 
-def bundled_plans_dir() -> Path | None:
-    here = Path(__file__).resolve().parents[1]  # the somass package
-    for cand in (here / "data" / "plans", here.parent / "plans"):
-        if (cand / "cells").is_dir():
-            return cand
-    return None
+def bundled_plans_dir() -> Path:
+    """The bundled data's folder (see :func:`somass.data.bundled_root`)."""
+    from somass.data import bundled_root
+
+    return bundled_root()
 
 
 def plans_dir(cwd: Path | None = None) -> Path:
-    """``./plans`` if it exists, else the bundled copy (else ``./plans``, which the caller reports missing)."""
-    local = (cwd / "plans") if cwd is not None else Path("plans")
-    if local.is_dir():
-        return local
-    return bundled_plans_dir() or local
+    """The bundled data's folder, whatever the working directory (*cwd* is ignored, kept for callers)."""
+    return bundled_plans_dir()
 
 
 PLAN_SUFFIXES = (".txt", ".plan", ".v2")
@@ -34,13 +30,16 @@ def plan_files(root: Path) -> list[Path]:
 
 
 def collect_plans(paths: list[str] | tuple[str, ...], cwd: Path | None = None) -> tuple[list[Path], list[str]]:
-    """The plan files named by *paths* (directories are searched); with no paths, every plan under plans/.
+    """The plan files named by *paths* (directories are searched); with no paths, every bundled plan.
 
-    Returns (files, missing): *missing* lists the paths that do not exist.
+    A path that does not exist may name a bundled plan (``plan56``, ``chair.txt``).
+    Returns (files, missing): *missing* holds a message for each name that is
+    neither (with a did-you-mean).
     """
+    from somass.data import lookup, unknown_message
+
     if not paths:
-        root = plans_dir(cwd)
-        return (plan_files(root), []) if root.is_dir() else ([], [str(root)])
+        return plan_files(bundled_plans_dir()), []
     files: list[Path] = []
     missing: list[str] = []
     for p in paths:
@@ -49,6 +48,8 @@ def collect_plans(paths: list[str] | tuple[str, ...], cwd: Path | None = None) -
             files += plan_files(path)
         elif path.exists():
             files.append(path)
+        elif (found := lookup("plan", p)) is not None:
+            files.append(found)
         else:
-            missing.append(p)
+            missing.append(unknown_message("plan", p))
     return files, missing
