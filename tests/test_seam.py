@@ -1,35 +1,148 @@
-"""The seam (DESIGN §2, rule 1): nothing under somass/ but somass/cli.py imports sim."""
-import ast
+"""The layers hold: import-linter's contracts in pyproject.toml pass, and each of them can fail.
+
+The contracts (docs/architecture.md, "Layers and the seam") are the seam
+itself — only ``somass.cli`` imports ``sim``; ``sim`` sees nothing of
+``somass`` but the geometry and the device protocols, which are leaves — and
+the two library rules: ``somass.vision`` is an image library (no behavioural
+module, no registry) and the planner imports no behavioural module.
+
+The first test runs ``lint-imports`` on the project.  The others run it, with
+the project's own contracts, on a tiny synthetic ``somass``/``sim`` pair in a
+temporary folder: clean it passes, and each planted violation breaks exactly
+the contract it should.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+import tomllib
 from pathlib import Path
 
+import grimp
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = sorted(p for p in (ROOT / "somass").rglob("*.py") if p.name != "cli.py" or p.parent.name != "somass")
+#: The console script of the environment running the tests (never one found on PATH).
+LINT_IMPORTS = Path(sys.executable).parent / "lint-imports"
 
 
-def _imports_sim(path: Path) -> list[int]:
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-    lines = []
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            lines += [node.lineno for a in node.names if a.name == "sim" or a.name.startswith("sim.")]
-        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            if node.module == "sim" or node.module.startswith("sim."):
-                lines.append(node.lineno)
-    return lines
+def _config() -> dict:
+    return tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["importlinter"]
 
 
-def test_there_are_sources_to_scan():
-    assert any(p.name == "registry.py" for p in SOURCES)
+def _contract_names() -> list[str]:
+    return [c["name"] for c in _config()["contracts"]]
 
 
-@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(ROOT)))
-def test_no_sim_import_outside_cli(path):
-    assert _imports_sim(path) == [], f"{path} imports sim"
+def _lint(cwd: Path, pythonpath: Path | None = None) -> subprocess.CompletedProcess:
+    assert LINT_IMPORTS.exists(), f"{LINT_IMPORTS} is missing: install the test extra (pip install -e '.[test]')"
+    env = dict(os.environ)
+    if pythonpath is not None:
+        env["PYTHONPATH"] = str(pythonpath)
+    return subprocess.run([str(LINT_IMPORTS), "--no-cache", "--no-logo"], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=120)
 
 
-def test_detector_catches_an_import(tmp_path):
-    bad = tmp_path / "bad.py"
-    bad.write_text("import os\nfrom sim.world import World\n")
-    assert _imports_sim(bad) == [2]
+def _verdicts(out: str) -> dict[str, str]:
+    """Contract name -> KEPT or BROKEN, from lint-imports' summary."""
+    found = {}
+    for name in _contract_names():
+        m = re.search(re.escape(name) + r" (KEPT|BROKEN)", out)
+        found[name] = m.group(1) if m else "missing"
+    return found
+
+
+def test_the_project_keeps_every_contract():
+    r = _lint(ROOT)
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert set(_verdicts(out).values()) == {"KEPT"}, out
+    assert f"Contracts: {len(_contract_names())} kept, 0 broken." in out
+
+
+def test_every_source_file_is_in_the_graph():
+    """A folder without ``__init__.py`` would be left out of the graph, and so out of every contract."""
+    graph = grimp.build_graph("somass", "sim", cache_dir=None)
+    modules = set()
+    for top in ("somass", "sim"):
+        for path in (ROOT / top).rglob("*.py"):
+            dotted = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+            modules.add(dotted.removesuffix(".__init__"))
+    assert sorted(modules - set(graph.modules)) == []
+
+
+# --- the contracts can fail ----------------------------------------------------
+
+#: A synthetic project with every module the contracts name, importing as the real one may.
+CLEAN = {
+    "somass/__init__.py": "",
+    "somass/cli.py": "import sim.world\nimport somass.modules\n",
+    "somass/geometry.py": "",
+    "somass/devices.py": "import somass.geometry\n",
+    "somass/registry.py": "",
+    "somass/modules/__init__.py": "import somass.registry\nimport somass.vision\nimport somass.devices\n",
+    "somass/vision/__init__.py": "import somass.geometry\n",
+    "somass/planner/__init__.py": "import somass.geometry\n",
+    "somass/lang.py": "import somass.registry\n",
+    "somass/interpreter.py": "",
+    "sim/__init__.py": "",
+    "sim/world.py": "import somass.geometry\nimport somass.devices\n",
+}
+
+#: Per contract (by its position in pyproject.toml): a file to add to CLEAN that breaks it.
+PLANTED = [
+    ("somass/run.py", "import sim.world\n"),             # the seam: only cli imports sim
+    ("sim/cell.py", "import somass.lang\n"),             # sim imports only geometry and devices
+    ("somass/geometry.py", "import somass.interpreter\n"),  # the seam's modules are leaves
+    ("somass/vision/ground.py", "import somass.registry\n"),
+    ("somass/planner/plan.py", "import somass.modules\n"),
+]
+
+
+def _as_toml(config: dict) -> str:
+    """The project's ``[tool.importlinter]`` again, as TOML (strings and lists of strings only)."""
+    def table(d: dict) -> list[str]:
+        return [f"{k} = {json.dumps(v)}" for k, v in d.items() if k != "contracts"]
+
+    out = ["[tool.importlinter]", *table(config)]
+    for contract in config["contracts"]:
+        out += ["", "[[tool.importlinter.contracts]]", *table(contract)]
+    return "\n".join(out) + "\n"
+
+
+def _synthetic(tmp_path: Path, extra: tuple[str, str] | None = None) -> Path:
+    files = dict(CLEAN)
+    if extra is not None:
+        files[extra[0]] = extra[1]
+    for rel, text in files.items():
+        path = tmp_path / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+    (tmp_path / "pyproject.toml").write_text(_as_toml(_config()), encoding="utf-8")
+    return tmp_path
+
+
+def test_every_contract_has_a_planted_violation():
+    assert len(PLANTED) == len(_contract_names())
+
+
+def test_the_synthetic_project_keeps_every_contract(tmp_path):
+    root = _synthetic(tmp_path)
+    r = _lint(root, pythonpath=root)
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert f"Analyzed {len(CLEAN)} files" in out, out   # the synthetic tree, not the installed project
+
+
+@pytest.mark.parametrize("index", range(len(PLANTED)), ids=[p[0] for p in PLANTED])
+def test_a_planted_violation_breaks_its_contract(tmp_path, index):
+    root = _synthetic(tmp_path, PLANTED[index])
+    r = _lint(root, pythonpath=root)
+    out = r.stdout + r.stderr
+    assert r.returncode == 1, out
+    names = _contract_names()
+    want = {n: ("BROKEN" if i == index else "KEPT") for i, n in enumerate(names)}
+    assert _verdicts(out) == want, out
