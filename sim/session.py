@@ -99,15 +99,21 @@ class Session:
 
 
 def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, frames: str | None,
-                 video: str | None, fps: float, disturbance: tuple[float, float] | None = None) -> Session:
+                 video: str | None, fps: float, disturbance: tuple[float, float] | None = None,
+                 faults: tuple[str, ...] | None = None) -> Session:
     """Build the cell for *seed*; the target comes from the plan's header, or *shape_cells* (which win).
 
-    *disturbance* ``(± mm, ± degrees)`` overrides the cell file's ``[disturbance]``.
+    *disturbance* ``(± mm, ± degrees)`` overrides the cell file's ``[disturbance]``;
+    *faults* are ``--fault`` specs injected into the built cell (:mod:`sim.faults`).
     """
     try:
         sc = build(cell, seed, disturbance=disturbance)
     except CellError as exc:
         raise SessionError(str(exc)) from None
+    if faults:
+        from sim.faults import apply, parse_all
+
+        apply(sc, parse_all(faults), seed)  # a bad spec raises FaultError, a ValueError naming it
     target = None
     try:
         if shape_cells is not None:

@@ -1,0 +1,148 @@
+"""What a series of trials is: the plan, the cell, the figure, the conditions — and their content hashes (§4.1.4).
+
+A trial is one ``somass run`` of a plan with one seed.  A series of trials is
+everything that is the same for all its seeds: the plan, the cell and the
+figure (by their *content*, so renaming a file does not split a series and
+editing one does), the disturbance, the faults, the yaw reading and the
+project version.  Its :attr:`TrialSpec.key` keeps series apart in one
+results database and lets a second ``somass trials`` resume the first.
+
+Faults are carried as their canonical spec strings; only ``sim`` parses them.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+
+class SpecError(ValueError):
+    """A plan, cell or shape that cannot be found or read; the message names it."""
+
+
+def _resolve(kind: str, name: str) -> Path:
+    """What *name* means for a command that takes a *kind* (plan, cell, shape): the run's own rule."""
+    try:
+        from somass.data import DataError, resolve
+    except ImportError:  # the older layout: the run's own resolvers
+        from somass.execution import resolve_plan, resolve_shape
+
+        p = resolve_plan(name) if kind == "plan" else Path(resolve_shape(name) if kind == "shape" else name)
+        if p is None or not Path(p).is_file():
+            raise SpecError(f"{name}: error: no such {kind}") from None
+        return Path(p)
+    try:
+        return resolve(kind, name)
+    except DataError as exc:
+        raise SpecError(str(exc)) from None
+
+
+def _default_cell() -> Path:
+    try:
+        from somass.data import default_cell
+    except ImportError:
+        from somass.lang.cellnames import default_cell_path
+
+        return default_cell_path()
+    return default_cell()
+
+
+def content_hash(path: Path) -> str:
+    """sha256 of the file's bytes (hex, 16 digits: enough to tell files apart, short enough to read)."""
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        raise SpecError(f"{path}: error: cannot read ({exc.strerror})") from None
+    return hashlib.sha256(data).hexdigest()[:16]
+
+
+def project_version() -> str:
+    """The installed somass version (recorded with every trial)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("somass")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """Everything a series of trials shares.  ``plan``/``cell``/``shape`` are as the user wrote them.
+
+    ``cell`` is None for the default cell and ``shape`` None for the plan's
+    own target header; the hashes are of the files those names resolve to.
+    """
+
+    plan: str
+    cell: str | None
+    shape: str | None
+    disturbance: tuple[float, float] | None
+    faults: tuple[str, ...]
+    yaw: str
+    plan_hash: str
+    cell_hash: str
+    shape_hash: str | None
+    version: str
+    extra: tuple[tuple[str, Any], ...] = field(default=())
+
+    @staticmethod
+    def make(plan: str, cell: str | None = None, shape: str | None = None,
+             disturbance: tuple[float, float] | None = None, faults: tuple[str, ...] = (),
+             yaw: str = "auto") -> "TrialSpec":
+        """Resolve the names and hash the files; raises :class:`SpecError` naming a missing one."""
+        plan_path = _resolve("plan", plan)
+        cell_path = _resolve("cell", cell) if cell else _default_cell()
+        shape_hash = content_hash(_resolve("shape", shape)) if shape else None
+        dist = None if disturbance is None else (float(disturbance[0]), float(disturbance[1]))
+        return TrialSpec(plan, cell, shape, dist, tuple(faults), yaw, content_hash(plan_path),
+                         content_hash(cell_path), shape_hash, project_version())
+
+    @property
+    def key(self) -> str:
+        """The series' identity: hashes, conditions and version, not the names they were spelled with."""
+        ident = {"plan": self.plan_hash, "cell": self.cell_hash, "shape": self.shape_hash,
+                 "disturbance": list(self.disturbance) if self.disturbance else None,
+                 "faults": list(self.faults), "yaw": self.yaw, "version": self.version}
+        return hashlib.sha256(json.dumps(ident, sort_keys=True).encode()).hexdigest()[:16]
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-able, and what a worker needs to run a trial (the trial function takes this dict)."""
+        d = asdict(self)
+        d["disturbance"] = list(self.disturbance) if self.disturbance else None
+        d["faults"] = list(self.faults)
+        d.pop("extra")
+        return d
+
+    def run_command(self, seed: int) -> str:
+        """The ``somass run`` command that reproduces one trial."""
+        import shlex
+
+        parts = ["somass", "run", shlex.quote(self.plan), "--seed", str(seed)]
+        if self.cell:
+            parts += ["--cell", shlex.quote(self.cell)]
+        if self.shape:
+            parts += ["--shape", shlex.quote(self.shape)]
+        if self.disturbance:
+            parts += ["--disturbance", f"{self.disturbance[0]:g},{self.disturbance[1]:g}"]
+        if self.yaw != "auto":
+            parts += ["--yaw", self.yaw]
+        for f in self.faults:
+            parts += ["--fault", shlex.quote(f)]
+        return " ".join(parts)
+
+
+def parse_seeds(text: str) -> range:
+    """``A:B`` (B excluded, as Python's ranges) or a single seed ``K``; raises ValueError with the reason."""
+    t = text.strip()
+    a, sep, b = t.partition(":")
+    try:
+        lo = int(a)
+        hi = int(b) if sep else lo + 1
+    except ValueError:
+        raise ValueError(f"{text!r}: write A:B (seeds A to B-1, whole numbers), e.g. 0:200") from None
+    if lo < 0 or hi <= lo:
+        raise ValueError(f"{text!r}: need 0 <= A < B")
+    return range(lo, hi)
