@@ -20,6 +20,7 @@ into a page of undefined names.
 from __future__ import annotations
 
 import difflib
+from collections import defaultdict
 from pathlib import Path
 from typing import Mapping
 
@@ -27,6 +28,7 @@ from somass.lang import ast
 from somass.lang.builtins import CONSTANTS, FUNCTIONS, KEYWORDS, RESERVED, function
 from somass.lang.cellnames import CellNames, load_cell_names, default_cell_path
 from somass.lang.errors import Diagnostic, PlanError, Span
+from somass.lang.limits import MAX_DIAGNOSTICS
 from somass.lang.parser import parse, split_lines
 from somass.lang.source import decode_plan, read_plan
 from somass.registry import Kind, Mode, Registry, default_registry
@@ -38,11 +40,71 @@ _KIND_WORD = {Kind.REAL: "a real", Kind.TRANSFORM: "a transformation", Kind.SYMB
 ANY = None
 
 
+#: Names a did-you-mean compares against at most, whatever the size of the symbol table: those
+#: of about the same length and first letter first (a plan's own ~40 names are all within it).
+MAX_SUGGEST_CANDIDATES = 200
+#: How far a candidate's length may be from the misspelt name's to be looked at.
+SUGGEST_LENGTH_SLACK = 3
+
+
 def _close(name: str, candidates) -> str:
     """A did-you-mean suffix (names compare case-insensitively; the hint keeps the candidate's spelling)."""
     by_lower = {c.lower(): c for c in candidates}
     hit = difflib.get_close_matches(name.lower(), list(by_lower), n=1, cutoff=0.5)
     return f"; did you mean '{by_lower[hit[0]]}'?" if hit else ""
+
+
+class _Env(dict):
+    """The symbol table (lower-case name -> kind), indexed for did-you-mean and for the symbol list.
+
+    Names are bucketed by (first letter, length) and by length, so a
+    suggestion looks at no more than :data:`MAX_SUGGEST_CANDIDATES` names
+    however many the plan defines: checking stays linear in the plan.
+    """
+
+    def __init__(self, items=()):
+        super().__init__()
+        self._by_first_len: dict[tuple[str, int], list[str]] = defaultdict(list)
+        self._by_len: dict[int, list[str]] = defaultdict(list)
+        self._symbols: set[str] = set()
+        for k, v in dict(items).items():
+            self[k] = v
+
+    def __setitem__(self, key: str, kind) -> None:
+        if key not in self:
+            self._by_first_len[key[:1], len(key)].append(key)
+            self._by_len[len(key)].append(key)
+        (self._symbols.add if kind is Kind.SYMBOL else self._symbols.discard)(key)
+        super().__setitem__(key, kind)
+
+    def setdefault(self, key: str, kind=None):
+        if key not in self:
+            self[key] = kind
+        return self[key]
+
+    def symbols(self, at_most: int = 8) -> list[str]:
+        return sorted(self._symbols)[:at_most]
+
+    def candidates(self, name: str) -> list[str]:
+        """Names worth comparing with *name*: same first letter and nearby length first, then nearby length."""
+        q = name.lower()
+        out: list[str] = []
+        seen: set[str] = set()
+        offsets = sorted(range(-SUGGEST_LENGTH_SLACK, SUGGEST_LENGTH_SLACK + 1), key=abs)
+        for buckets in ([self._by_first_len.get((q[:1], len(q) + d), ()) for d in offsets],
+                        [self._by_len.get(len(q) + d, ()) for d in offsets]):
+            for bucket in buckets:
+                for c in bucket[:MAX_SUGGEST_CANDIDATES]:
+                    if c not in seen:
+                        seen.add(c)
+                        out.append(c)
+                        if len(out) >= MAX_SUGGEST_CANDIDATES:
+                            return out
+        return out
+
+
+class _TooMany(Exception):
+    """Raised when the checker has reported :data:`MAX_DIAGNOSTICS` problems: it stops there."""
 
 
 class Checker:
@@ -51,21 +113,30 @@ class Checker:
     def __init__(self, program: ast.Program, registry: Registry, names: Mapping[str, Kind], lines: list[str]):
         self.program = program
         self.registry = registry
-        self.env: dict[str, Kind | None] = {k.lower(): v for k, v in names.items()}
+        self.env: _Env = _Env({k.lower(): v for k, v in names.items()})
         self.lines = lines
         self.diags: list[Diagnostic] = []
 
     # --- reporting -----------------------------------------------------------
     def error(self, span: Span, msg: str) -> None:
-        src = self.lines[span.line - 1] if 0 < span.line <= len(self.lines) else ""
-        self.diags.append(Diagnostic(self.program.path, span, msg, src))
+        if len(self.diags) >= MAX_DIAGNOSTICS:
+            self.diags.append(Diagnostic(self.program.path, span, f"too many problems: checking stopped after "
+                                                                  f"{MAX_DIAGNOSTICS}", self._source(span)))
+            raise _TooMany()
+        self.diags.append(Diagnostic(self.program.path, span, msg, self._source(span)))
+
+    def _source(self, span: Span) -> str:
+        return self.lines[span.line - 1] if 0 < span.line <= len(self.lines) else ""
 
     def run(self) -> list[Diagnostic]:
-        for p in self.program.params:
-            if self._reserved(p):
-                continue
-            self.env[p.name.lower()] = ANY
-        self.block(self.program.body)
+        try:
+            for p in self.program.params:
+                if self._reserved(p):
+                    continue
+                self.env[p.name.lower()] = ANY
+            self.block(self.program.body)
+        except _TooMany:
+            pass
         return self.diags
 
     def _reserved(self, var: ast.Var) -> bool:
@@ -146,7 +217,7 @@ class Checker:
             if p.kind is Kind.SYMBOL:
                 k = self.expr(a)
                 if k is not ANY and k is not Kind.SYMBOL:
-                    syms = sorted(n for n, kk in self.env.items() if kk is Kind.SYMBOL)
+                    syms = self.env.symbols()
                     hint = f" such as {', '.join(syms)}" if syms else ""
                     self.error(a.span, f"{what} must be a symbol{hint}, not {_KIND_WORD.get(k, 'that')}")
                 continue
@@ -218,7 +289,7 @@ class Checker:
         key = v.name.lower()
         if key not in self.env:
             self.error(v.span, f"undefined name '{v.name}' (not in the cell, not assigned, not written by "
-                               f"an earlier call){_close(v.name, list(self.env) + list(CONSTANTS))}")
+                               f"an earlier call){_close(v.name, self.env.candidates(v.name) + list(CONSTANTS))}")
             self.env[key] = ANY  # report each undefined name once
             return ANY
         return self.env[key]

@@ -19,6 +19,14 @@ from lark.exceptions import UnexpectedCharacters
 from lark.lexer import Lexer
 
 
+class TooManyTokens(Exception):
+    """A line has more tokens than the scan was allowed to collect (the limit, in ``limit``)."""
+
+    def __init__(self, limit: int, column: int):
+        super().__init__(f"more than {limit} tokens")
+        self.limit, self.column = limit, column
+
+
 class PlanLexer(Lexer):
     """``Lark(..., lexer=PlanLexer)``: yields lark Tokens with line/column positions."""
 
@@ -45,11 +53,14 @@ class PlanLexer(Lexer):
         parts = [f"(?P<t{i}>{t.pattern.to_regexp()})" for i, t in enumerate(order)]
         self.scanner = re.compile("|".join(parts))
 
-    def scan(self, text: str, line_no: int = 1) -> list[tuple[str, str, int, int, int]]:
+    def scan(self, text: str, line_no: int = 1, limit: int | None = None) -> list[tuple[str, str, int, int, int]]:
         """The tokens of one line as (type, value, line, column, end column) tuples: the parser's fast path.
 
-        Raises ``UnexpectedCharacters`` (with line 1: positions are relative to the line).
+        Raises ``UnexpectedCharacters`` (with line 1: positions are relative to the line), and
+        :class:`TooManyTokens` as soon as more than *limit* tokens are found, so a hostile line
+        costs no more than the limit.
         """
+        cap = limit if limit is not None else -1
         match = self.scanner.match
         names, ignore, keywords = self.names, self.ignore, self.keywords
         out = []
@@ -65,6 +76,8 @@ class PlanLexer(Lexer):
                 if kind == "NAME":
                     kind = keywords.get(value.upper(), "NAME")
                 out.append((kind, value, line_no, pos + 1, end + 1))
+                if len(out) == cap + 1:
+                    raise TooManyTokens(cap, pos + 1)
             pos = end
         return out
 

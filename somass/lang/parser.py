@@ -11,6 +11,7 @@ is an error message rather than a ``RecursionError``.
 """
 from __future__ import annotations
 
+import bisect
 import functools
 import math
 import re
@@ -21,11 +22,14 @@ from lark import Lark, Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from somass.lang import ast
+from somass.lang.lexer import PlanLexer, TooManyTokens
 from somass.lang.errors import Diagnostic, PlanError, Span
+from somass.lang.limits import (MAX_ARGS, MAX_BLOCK_DEPTH, MAX_DIAGNOSTICS, MAX_EXPR_DEPTH, MAX_LINE_TOKENS, MAX_NAME_LENGTH,
+                                MAX_NUMBER_LENGTH, MAX_PLAN_LINES)
 from somass.lang.mistakes import KNOWN_MISTAKES
 
-#: Deepest expression nesting accepted (parentheses, unary signs, operator chains).
-MAX_DEPTH = 200
+#: Deepest expression nesting accepted (parentheses, unary signs, operator chains); see limits.
+MAX_DEPTH = MAX_EXPR_DEPTH
 
 #: Words the lexer reserves (they cannot be names).
 KEYWORDS = ("CALL", "SET", "IF", "THEN", "ELSE", "END", "WHILE", "DO", "FOR", "TO", "STEP", "AND", "OR", "NOT")
@@ -39,8 +43,6 @@ def grammar_text() -> str:
 
 @functools.cache
 def _lark() -> Lark:
-    from somass.lang.lexer import PlanLexer
-
     return Lark(grammar_text(), parser="lalr", lexer=PlanLexer, propagate_positions=True,
                 start=["start", "line"], maybe_placeholders=True)
 
@@ -109,26 +111,31 @@ class _Bad(Exception):
 # a child being a node, a token index, or None.
 
 def _skeleton(tree, tokens, depth: int = 0):
-    """The skeleton of a lark tree over the line's *tokens* (scan tuples; positions relative to the line)."""
+    """The skeleton of a lark tree over the line's *tokens* (scan tuples; positions relative to the line).
+
+    Token positions are found by bisection in the (sorted) token starts, so
+    building the skeleton costs O(n log n) in the line's tokens, not O(n²).
+    """
     if depth > MAX_DEPTH + 20:
         raise _Bad(Span.at(tokens[0][2], 1), f"expression nested too deeply (more than {MAX_DEPTH} levels)")
-    by_start = {t[3] - 1: i for i, t in enumerate(tokens)}
-    return _skel(tree, by_start, depth)
+    starts = [t[3] - 1 for t in tokens]
+    by_start = {p: i for i, p in enumerate(starts)}
+    return _skel(tree, by_start, starts, depth)
 
 
-def _skel(node, by_start, depth):
+def _skel(node, by_start, starts, depth):
     if node is None:
         return None
     if isinstance(node, Token):
         return by_start[node.start_pos]
     if depth > MAX_DEPTH + 20:
         raise _TooDeep()
-    kids = tuple(_skel(c, by_start, depth + 1) for c in node.children)
+    kids = tuple(_skel(c, by_start, starts, depth + 1) for c in node.children)
     m = node.meta
     if getattr(m, "empty", True):
         return (node.data, 0, 0, kids)
     first = by_start[m.start_pos]
-    last = max(i for p, i in by_start.items() if p < m.end_pos)
+    last = bisect.bisect_left(starts, m.end_pos) - 1  # the last token starting before the node's end
     return (node.data, first, last, kids)
 
 
@@ -188,10 +195,12 @@ class _Builder:
             return _EndProgram(sp)
         raise AssertionError(f"unknown statement node {k!r}")
 
-    def args(self, t) -> tuple[ast.Expr, ...]:
+    def args(self, t, depth: int = 1) -> tuple[ast.Expr, ...]:
         if t[0] != "args":
             raise AssertionError(f"unexpected node {t[0]!r}")
-        return tuple(self.expr(a, 1) for a in t[3])
+        if len(t[3]) > MAX_ARGS:
+            raise _Bad(self.span(t[3][MAX_ARGS]), f"too many arguments ({len(t[3])}; a call takes at most {MAX_ARGS})")
+        return tuple(self.expr(a, depth) for a in t[3])
 
     _BIN = {"compose": ":", "add": "+", "sub": "-", "mul": "*", "div": "/"}
 
@@ -210,7 +219,7 @@ class _Builder:
         if k == "var":
             return ast.Var(self.text(c[0]), sp)
         if k == "func":
-            args = tuple(self.expr(a, depth + 1) for a in c[1][3]) if c[1] is not None else ()
+            args = self.args(c[1], depth + 1) if c[1] is not None else ()
             return ast.Func(self.text(c[0]), args, sp, self.span(c[0]))
         if k in self._BIN:
             return ast.BinOp(self._BIN[k], self.expr(c[0], depth + 1), self.expr(c[1], depth + 1), sp)
@@ -370,14 +379,27 @@ def parse(text: str, path: str = "<plan>") -> ast.Program:
     items: list = []
     shapes = _shapes()
     scan = _scanner().scan
+    if len(lines) > MAX_PLAN_LINES:
+        diag(Span.at(MAX_PLAN_LINES + 1, 1), f"too many lines ({len(lines)}; a plan is at most {MAX_PLAN_LINES} lines)")
+        raise PlanError(diags)
     for i, src in enumerate(lines, start=1):
+        if len(diags) >= MAX_DIAGNOSTICS:
+            diag(Span.at(i, 1), f"too many problems: parsing stopped after {MAX_DIAGNOSTICS}")
+            break
         if src.count("(") > MAX_DEPTH and _paren_depth(src) > MAX_DEPTH:
             diag(Span.at(i, 1, len(src)), f"parentheses nested too deeply (more than {MAX_DEPTH} levels)")
             continue
         try:
-            tokens = scan(src + "\n", i)
+            tokens = scan(src + "\n", i, MAX_LINE_TOKENS + 1)  # + 1: the line's newline token
         except UnexpectedCharacters as e:
             _report_line(src, i, diag, e)
+            continue
+        except TooManyTokens as e:
+            diag(Span.at(i, e.column), f"too many tokens on one line (a line has at most {MAX_LINE_TOKENS})")
+            continue
+        long = _too_long(tokens)
+        if long is not None:
+            diag(*long)
             continue
         sig = tuple(t[0] for t in tokens)
         skel = shapes.get(sig)
@@ -395,7 +417,7 @@ def parse(text: str, path: str = "<plan>") -> ast.Program:
             except _Bad as bad:
                 diag(bad.span, bad.message)
                 continue
-            if len(shapes) < _MAX_SHAPES:
+            if len(shapes) < _MAX_SHAPES and len(sig) <= _MAX_SHAPE_TOKENS:
                 shapes[sig] = skel
         try:
             item = _Builder(tokens).line(skel)
@@ -413,6 +435,21 @@ def parse(text: str, path: str = "<plan>") -> ast.Program:
 
 #: Shapes kept (bounded, so hostile input cannot grow the cache without limit).
 _MAX_SHAPES = 4096
+#: Only lines of at most this many tokens are kept as shapes: long lines are rare and seldom repeat,
+#: and the cache then holds at most _MAX_SHAPES x _MAX_SHAPE_TOKENS nodes, whatever the input.
+_MAX_SHAPE_TOKENS = 64
+
+
+def _too_long(tokens) -> tuple[Span, str] | None:
+    """A name or number longer than its limit, as (span, message), or None."""
+    for kind, value, line, col, end in tokens:
+        if kind == "NAME" and len(value) > MAX_NAME_LENGTH:
+            return (Span(line, col, line, col + MAX_NAME_LENGTH),
+                    f"name too long ({len(value)} characters; a name has at most {MAX_NAME_LENGTH})")
+        if kind == "NUMBER" and len(value) > MAX_NUMBER_LENGTH:
+            return (Span(line, col, line, col + MAX_NUMBER_LENGTH),
+                    f"number too long ({len(value)} characters; a number has at most {MAX_NUMBER_LENGTH})")
+    return None
 
 
 @functools.cache
@@ -422,8 +459,6 @@ def _shapes() -> dict:
 
 @functools.cache
 def _scanner():
-    from somass.lang.lexer import PlanLexer
-
     return PlanLexer(_lark().lexer_conf)
 
 
@@ -468,6 +503,9 @@ def _blocks(items: list, lines: list[str], path: str, diag) -> ast.Program:
                 diag(opener.span, f"{_opener_word(opener)} is never closed with END before '.END' (line {it.span.line})")
             end = it.span
         elif isinstance(it, (_IfHead, _WhileHead, _ForHead)):
+            if len(stack) == MAX_BLOCK_DEPTH + 1:  # reported once, at the first opener past the limit
+                diag(it.span, f"blocks nested too deeply ({_opener_word(it)} inside {MAX_BLOCK_DEPTH} levels "
+                              f"of IF, WHILE and FOR; at most {MAX_BLOCK_DEPTH})")
             stack.append([it, [], None])
         elif isinstance(it, _Else):
             if not isinstance(frame[0], _IfHead):

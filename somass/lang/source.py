@@ -1,16 +1,20 @@
 """Reading a plan file: the inputs ``somass check`` refuses, with clear messages.
 
-A plan is UTF-8 text of at most 1 MiB.  A binary file, bad UTF-8 or an empty
-file is a :class:`PlanError` naming the file (and, for bad bytes, the line
-and column), never a traceback.
+A plan is UTF-8 text of at most 1 MiB (:data:`somass.lang.limits.MAX_PLAN_BYTES`).
+A binary file, bad UTF-8 or an empty file is a :class:`PlanError` naming the
+file (and, for bad bytes, the line and column), never a traceback.  The file
+is read through :func:`somass.boundedread.read_bounded`: a device, a FIFO or
+a directory is refused by name, and no more than the limit is ever read.
 """
 from __future__ import annotations
 
 from pathlib import Path
 
+from somass.boundedread import ReadRefused, read_bounded
 from somass.lang.errors import Diagnostic, PlanError, Span
+from somass.lang.limits import MAX_PLAN_BYTES
 
-MAX_BYTES = 1 << 20  #: 1 MiB
+MAX_BYTES = MAX_PLAN_BYTES  #: 1 MiB (the name older callers import)
 
 
 def _fail(path: str, msg: str, line: int = 1, col: int = 1) -> PlanError:
@@ -44,16 +48,9 @@ def _raise(e: PlanError):
 
 def read_plan(path: str | Path) -> str:
     """Read and decode a plan file; a missing or unreadable file is a :class:`PlanError` too."""
-    p = Path(path)
     try:
-        size = p.stat().st_size
-        if size > MAX_BYTES:
-            raise _fail(str(path), f"file is too large ({size} bytes; a plan is at most {MAX_BYTES} bytes, 1 MiB)")
-        data = p.read_bytes()
-    except IsADirectoryError:
-        raise _fail(str(path), "is a directory, not a plan file") from None
-    except FileNotFoundError:
-        raise _fail(str(path), "no such file") from None
-    except OSError as e:
-        raise _fail(str(path), f"cannot read: {e.strerror or e}") from None
+        data = read_bounded(Path(path), MAX_BYTES, "a plan (1 MiB)")
+    except ReadRefused as e:
+        msg = e.message.replace("is a directory, not a file", "is a directory, not a plan file")
+        raise _fail(str(path), msg) from None
     return decode_plan(data, str(path))

@@ -10,7 +10,10 @@ says it layer by layer, in the way one would sketch a Soma figure:
 
 A figure must use the whole Soma-4 set (27 cells) and be one face-connected
 solid.  Every error names ``FILE:LINE[:COL]`` so a user can find it; the CLI
-prints it and exits 2 (never a traceback).
+prints it and exits 2 (never a traceback).  A file is read through
+:func:`somass.boundedread.read_bounded` (at most
+:data:`~somass.lang.limits.MAX_SHAPE_BYTES`; devices, FIFOs and directories
+refused by name), so no path can make the loader read without end.
 """
 from __future__ import annotations
 
@@ -18,6 +21,8 @@ from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
+from somass.boundedread import ReadRefused, read_bounded_text
+from somass.lang.limits import MAX_SHAPE_BYTES
 from somass.planner.pieces import Cell
 
 TOTAL_CELLS = 27  #: the Soma-4 set: 3 + 6 × 4 cubes
@@ -58,6 +63,9 @@ class Shape:
 
 def parse_shape(text: str, source: str = "<string>", require_soma: bool = True) -> Shape:
     """Parse a ``.shape`` text.  Raises :class:`ShapeError` naming the line."""
+    if len(text) > MAX_SHAPE_BYTES:
+        raise ShapeError(source, 1, f"the figure is too large ({len(text)} characters; a shape is at most "
+                                    f"{MAX_SHAPE_BYTES} bytes)", 1)
     name: str | None = None
     layers: list[list[tuple[int, str]]] = []  # per layer: (line number, row text)
     current: list[tuple[int, str]] = []
@@ -154,9 +162,8 @@ def components(cells) -> list[set[Cell]]:
 
 def load_shape(path: str | Path) -> Shape:
     """Read and parse a shape file; an unreadable file is a :class:`ShapeError` too."""
-    p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ShapeError(str(path), 1, f"cannot read the file: {exc.strerror if isinstance(exc, OSError) else exc}")
+        text = read_bounded_text(Path(path), MAX_SHAPE_BYTES, "a shape")
+    except ReadRefused as exc:
+        raise ShapeError(str(path), 1, f"cannot read the file: {exc.message}") from None
     return parse_shape(text, str(path))
