@@ -13,7 +13,7 @@ Adept (thesis §4.3, §5.1, §6.2).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Any, Callable
 
 from somass.devices import Arm, Camera, CameraHead, Cell, Edge, Gripper, HandShape, MissingDevice
 
@@ -22,6 +22,25 @@ from somass.devices import Arm, Camera, CameraHead, Cell, Edge, Gripper, HandSha
 class Context:
     cell: Cell
     log: Callable[[str], None] = field(default=lambda msg: None)
+    #: The dispatcher of module calls: the interpreter installs its own, which records every call; a module
+    #: called directly (by a test or an experiment) gets an unrecorded one on its first ``call``.
+    calls: Any = field(default=None, repr=False, compare=False)
+
+    def call(self, name: str, *args: Any) -> Any:
+        """Call the module *name* (plan or Python spelling) with *args*, as the module now running.
+
+        How one behavioural module uses another (thesis §3.5: modules are
+        built from modules): the call is checked against the caller's declared
+        ``uses`` (:class:`~somass.registry.UndeclaredCall` names both if it is
+        not there), and recorded in the caller's trace record with its own
+        simulated and wall time.  Returns what the module returns; its
+        :class:`~somass.registry.ModuleFailure` propagates to the caller.
+        """
+        if self.calls is None:
+            from somass.interpreter import Dispatcher
+            from somass.registry import default_registry
+            self.calls = Dispatcher(default_registry(), lambda: None, keep=False)
+        return self.calls.call(self, name, args)
 
     @property
     def cube(self) -> float:

@@ -15,7 +15,10 @@ plan writes ``hand_move_above`` and the registry treats ``_`` and ``-`` alike.
 from __future__ import annotations
 
 import difflib
+import importlib
+import pkgutil
 import re
+import sys
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Callable, Iterator
@@ -236,18 +239,37 @@ class Registry:
         return [(s.name, u) for s in self for u in s.uses if u not in self._modules]
 
 
-#: Filled by the ``@behaviour`` decorators of the module families when
-#: :func:`default_registry` imports them.  Nothing is registered at import of
-#: this file.
-_DEFAULT = Registry()
+class UndeclaredCall(SpecError):
+    """A module called another that its specification does not list in ``uses``.
 
-#: The module families, imported on demand.  Each family file registers its
-#: modules with ``@behaviour`` into the default registry.
-FAMILIES: tuple[str, ...] = (
-    "somass.modules.sensorless",
-    "somass.modules.single",
-    "somass.vision.ground",
-)
+    Not a :class:`ModuleFailure`: it is a bug in the module, not a broken
+    assumption about the world, so no module may catch it and carry on.
+    """
+
+    def __init__(self, caller: str, callee: str):
+        super().__init__(f"{caller}: calls '{callee}', which its specification does not declare in uses")
+        self.caller, self.callee = caller, callee
+
+
+class FamilyImportError(Exception):
+    """A module family failed to import; the registry it belongs to cannot be built.
+
+    Loud on purpose: a family that silently dropped out would make its modules
+    "unknown" in every plan that calls them, a far more puzzling error.
+    """
+
+    def __init__(self, family: str, exc: BaseException):
+        super().__init__(f"module family {family} failed to import: {type(exc).__name__}: {exc}")
+        self.family, self.cause = family, exc
+
+
+#: The packages whose modules are the module families.  Every module under
+#: them is imported and each function decorated with ``@behaviour`` is
+#: registered.  Derived from the tree, not kept as a list of families.
+ROOTS: tuple[str, ...] = ("somass.modules",)
+
+#: The attribute ``@behaviour`` puts on the function it decorates.
+SPEC_ATTR = "spec"
 
 
 def behaviour(
@@ -264,12 +286,17 @@ def behaviour(
     returns: str = "",
     registry: Registry | None = None,
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
-    """Register a behavioural module with its declared specification.
+    """Declare a behavioural module: attach its validated specification to the implementation.
+
+    Declaring registers nothing: :func:`discover` finds the declared
+    functions when it walks the families.  Only an explicit *registry* (a
+    test's) is filled at once.
 
     The implementation is called as ``impl(ctx, *args)``: *ctx* is the
     :class:`somass.context.Context` (devices and the cell's constants), and
     *args* follow ``params`` in order — values for ``in`` parameters,
-    :class:`Ref` objects for ``out``/``inout`` ones.
+    :class:`Ref` objects for ``out``/``inout`` ones.  A module calls another
+    through ``ctx.call(name, *args)``, and only those in its ``uses``.
     """
 
     def deco(fn: Callable[..., Any]) -> Callable[..., Any]:
@@ -278,21 +305,78 @@ def behaviour(
             uses=tuple(uses), failures=tuple(failures), section=section,
             family=family or fn.__module__.rsplit(".", 1)[-1], level=level, returns=returns,
         )
-        (registry if registry is not None else _DEFAULT).register(spec, fn)
-        fn.spec = spec  # type: ignore[attr-defined]
+        spec.validate()
+        setattr(fn, SPEC_ATTR, spec)
+        if registry is not None:
+            registry.register(spec, fn)
         return fn
 
     return deco
 
 
-def default_registry() -> Registry:
-    """The registry with every module family loaded."""
-    import importlib
+def declared_in(module: Any) -> list[tuple[ModuleSpec, Callable[..., Any]]]:
+    """The ``@behaviour`` functions defined in *module* (not those it imports from elsewhere)."""
+    out = []
+    for value in vars(module).values():
+        spec = getattr(value, SPEC_ATTR, None)
+        if isinstance(spec, ModuleSpec) and callable(value) and getattr(value, "__module__", None) == module.__name__:
+            out.append((spec, value))
+    return out
 
-    for fam in FAMILIES:
-        try:
-            importlib.import_module(fam)
-        except ModuleNotFoundError as exc:
-            if exc.name != fam:
-                raise
+
+def family_modules(root: str) -> list[str]:
+    """The dotted names of every module under package *root*, found by walking it (pkgutil)."""
+    pkg = _import(root, root)
+    names = [root]
+    path = getattr(pkg, "__path__", None)
+    if path is None:
+        return names
+
+    def failed(name: str) -> None:  # a subpackage that fails while pkgutil imports it to look inside
+        raise FamilyImportError(name, sys.exc_info()[1] or ImportError(name))
+
+    for info in pkgutil.walk_packages(path, root + ".", onerror=failed):
+        names.append(info.name)
+    return sorted(names)
+
+
+def _import(name: str, family: str) -> Any:
+    try:
+        return importlib.import_module(name)
+    except FamilyImportError:
+        raise
+    except Exception as exc:   # any error at import time is the family's, named as such
+        raise FamilyImportError(family, exc) from exc
+
+
+def discover(roots: tuple[str, ...] | None = None) -> Registry:
+    """A registry of every module declared under *roots* (default :data:`ROOTS`).
+
+    Raises :class:`FamilyImportError` naming the first family that fails to import.
+    """
+    reg = Registry()
+    for root in ROOTS if roots is None else roots:
+        for name in family_modules(root):
+            for spec, fn in sorted(declared_in(_import(name, name)), key=lambda t: t[0].name):
+                reg.register(spec, fn)
+    return reg
+
+
+_DEFAULT: Registry | None = None
+
+
+def default_registry() -> Registry:
+    """The registry of every module family under :data:`ROOTS`, discovered on first use and kept.
+
+    A failed discovery is not kept, so it fails again, loudly, on every call.
+    """
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = discover()
     return _DEFAULT
+
+
+def reset_default_registry() -> None:
+    """Forget the discovered registry (a test that changes :data:`ROOTS` calls this before and after)."""
+    global _DEFAULT
+    _DEFAULT = None

@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from somass.modules.single import FACE_MAX, _face_turn
+from somass.modules.single.face import FACE_MAX, _face_turn
 
 
 def _span(alpha: float, elevation: float, phi: float, full: float = 60.0) -> float:

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from somass.modules import single_servo as sv
+from somass.modules.single import servo as sv
 
 
 def _true_map(yaw_cam: float, elevation: float, scale: float) -> np.ndarray:

@@ -125,7 +125,7 @@ class Report:
 
 def run_trial(index: int, setup: TrialSetup) -> Trial:
     """Run ``reach`` once on *setup* and score it."""
-    from somass.modules.single import reach_run
+    from somass.modules.single.reach import reach_run
 
     ctx = Context(setup.devices)
     actual = setup.truth()

@@ -21,7 +21,7 @@ from click.testing import CliRunner
 from sim.reach_setup import trial
 from somass.cli import cli
 from somass.context import Context
-from somass.modules.single import reach_run
+from somass.modules.single.reach import reach_run
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -5,7 +5,8 @@ import pytest
 from somass.context import Context
 from somass.devices import Cell
 from somass.registry import Kind, ModuleFailure, default_registry
-from somass.vision import ground, synth
+from somass.modules import visual_routines as ground
+from somass.vision import synth
 
 NAMES = ["take-picture", "subtract-pictures", "find-moving", "get-blocks", "get-two-blocks",
          "get-three-blocks", "get-vertical-edges"]

@@ -4,19 +4,21 @@
 robot motion routines" (§7.7).  Figure 7-4 lists the visual ones.  Those
 registered here are the picture-level routines; they take and return images
 and vision values (``Kind.VALUE``), so they are called by other modules,
-never from a plan.  Each is a thin wrapper over a plain function of this
-package, which modules may also call directly.
+never from a plan.  Each is a thin wrapper over a plain function of
+:mod:`somass.vision`, which stays a pure image library: it registers nothing
+and knows no device.
 
 ``find-hand-marker``, ``find-fingertips`` and ``camera-track-tips`` are also
 ground visual routines in figure 7-4, but they drive the camera through the
 single-camera family; their specifications are registered there
-(``somass.modules.single``), on :mod:`somass.vision.marker` and
+(``somass.modules.single.hand`` and ``.tracking``), on :mod:`somass.vision.marker` and
 :mod:`somass.vision.fingertips`.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from somass.devices import MissingDevice
 from somass.registry import ModuleFailure, behaviour, param
 from somass.vision.motion import find_moving as _find_moving
 from somass.vision.motion import subtract_pictures as _subtract
@@ -27,11 +29,17 @@ _IMAGE = "an 8-bit frame (grey H×W or BGR H×W×3), x right, y down"
 _WINDOW = "optional (x, y, w, h) region of interest; None for the whole frame"
 
 
+MOTION_LEVEL = 30       #: grey levels of difference that count as motion (somass.vision.motion's default)
+MOTION_MIN_AREA = 20    #: pixels: the smallest moving blob (somass.vision.motion's default)
+VERTICAL_TOL = 20.0     #: degrees from the image vertical that get-vertical-edges accepts by default (§7.5)
+CLOSING = 3             #: pixels: get-blocks closes the binary picture so the wood's dark grain does not notch it
+
+
 def _camera(ctx, module: str):
-    cam = getattr(ctx.cell, "camera", None)
-    if cam is None:
-        raise ModuleFailure(module, "the cell has no camera")
-    return cam
+    try:
+        return ctx.camera()
+    except MissingDevice as exc:
+        raise ModuleFailure(module, f"the cell has no camera ({exc})") from None
 
 
 @behaviour(
@@ -67,16 +75,18 @@ def subtract_pictures(ctx, a, b) -> np.ndarray:
 @behaviour(
     "find-moving",
     objective="Locate what moved between two successive pictures (the moving hand, for head-follow).",
-    params=(param("a", "value", doc=_IMAGE), param("b", "value", doc=_IMAGE), param("window", "value", doc=_WINDOW)),
+    params=(param("a", "value", doc=_IMAGE), param("b", "value", doc=_IMAGE), param("window", "value", doc=_WINDOW),
+            param("level", "value", doc="grey levels of difference that count as motion (default 30)"),
+            param("min_area", "value", doc="pixels: the smallest moving blob (default 20)")),
     assumptions=("nothing moves in view except the hand", "the camera did not move between the pictures"),
-    uses=("subtract-pictures",),
     failures=("the pictures differ in size",),
     section="§4.5, §7.3", family=_FAMILY, level="ground",
     returns="a somass.vision.motion.Motion (centroid, area, bbox, blobs), or None if nothing moved",
 )
-def find_moving(ctx, a, b, window=None):
+def find_moving(ctx, a, b, window=None, level=MOTION_LEVEL, min_area=MOTION_MIN_AREA):
+    """The difference of the two pictures is taken by :func:`somass.vision.motion.find_moving` itself."""
     try:
-        return _find_moving(a, b, window=window)
+        return _find_moving(a, b, level=level, min_area=min_area, window=window)
     except ValueError as exc:
         raise ModuleFailure("find-moving", str(exc).split(": ", 1)[-1]) from None
 
@@ -93,13 +103,13 @@ def find_moving(ctx, a, b, window=None):
 def get_blocks(ctx, image, window=None) -> Scene:
     """The chapter-8 pipeline, with a 3×3 closing so the wood's dark grain does not notch the outlines."""
     try:
-        return analyse(image, window=window, close=3)
+        return analyse(image, window=window, close=CLOSING)
     except ValueError as exc:
         raise ModuleFailure("get-blocks", str(exc)) from None
 
 
-def _largest(module: str, image, window, n: int) -> tuple[Outline, ...]:
-    scene = get_blocks(None, image, window)
+def _largest(ctx, module: str, image, window, n: int) -> tuple[Outline, ...]:
+    scene = ctx.call("get-blocks", image, window)
     if len(scene.objects) < n:
         raise ModuleFailure(module, f"saw {len(scene.objects)} object(s), expected {n}")
     return scene.objects[:n]
@@ -116,7 +126,7 @@ def _largest(module: str, image, window, n: int) -> tuple[Outline, ...]:
     returns="a tuple of two Outline, larger first",
 )
 def get_two_blocks(ctx, image, window=None):
-    return _largest("get-two-blocks", image, window, 2)
+    return _largest(ctx, "get-two-blocks", image, window, 2)
 
 
 @behaviour(
@@ -130,10 +140,10 @@ def get_two_blocks(ctx, image, window=None):
     returns="a tuple of three Outline, largest first",
 )
 def get_three_blocks(ctx, image, window=None):
-    return _largest("get-three-blocks", image, window, 3)
+    return _largest(ctx, "get-three-blocks", image, window, 3)
 
 
-def vertical_edges(objects, tolerance_deg: float = 20.0):
+def vertical_edges(objects, tolerance_deg: float = VERTICAL_TOL):
     """Edges of *objects* within *tolerance_deg* of the image vertical, longest first (§7.5)."""
     out = []
     for o in objects:
@@ -156,13 +166,13 @@ def vertical_edges(objects, tolerance_deg: float = 20.0):
     section="§7.5, figure 7-4", family=_FAMILY, level="ground",
     returns="a list of somass.vision.corners.Edge, longest first",
 )
-def get_vertical_edges(ctx, image, tolerance=20.0):
+def get_vertical_edges(ctx, image, tolerance=VERTICAL_TOL):
     if isinstance(image, Scene):
         objects = image.objects
     elif isinstance(image, (tuple, list)):
         objects = image
     else:
-        objects = get_blocks(None, image).objects
+        objects = ctx.call("get-blocks", image).objects
     edges = vertical_edges(objects, float(tolerance))
     if not edges:
         raise ModuleFailure("get-vertical-edges", "no vertical edge seen")

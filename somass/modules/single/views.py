@@ -1,9 +1,8 @@
 """What the single-camera modules pass each other, and the picture-level helpers they share (thesis §4.4-4.6).
 
-Split from :mod:`somass.modules.single` (which registers the modules) to keep
-that file to the strategy: the fingertips and edges in the image, the servo's
-state, what ``reach`` found, and the small picture operations of ``find-hand``,
-``find-part`` and ``camera-track-tips``.
+The values: the fingertips and edges in the image, the servo's state, what
+``reach`` found; and the small picture operations of ``find-hand``,
+``find-part`` and ``camera-track-tips``.  No module is registered here.
 """
 from __future__ import annotations
 

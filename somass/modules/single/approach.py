@@ -1,0 +1,115 @@
+"""hand-approach: from 2h above the part to its top edge, servoing in the image (thesis §4.4.1, §7.3, figure 4-10).
+
+The hand descends h (the image of a known vertical move gives the camera's
+elevation, roughly), servoes to the approach point h above the edge's
+midpoint (``hand-move-above``, which refines the map T), turns parallel to
+the edge, descends to the near point and servoes to it; then it feels for
+the top with the closed fingers, in case the camera's edge was another
+cube's (figure 4-15's hidden edge).  The hand's size comes from the cell.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from somass.modules.single import servo as sv
+from somass.modules.single.design import FAMILY, H, NEAR, PROBE_STEP
+from somass.modules.single.feel import feel_across
+from somass.modules.single.pictures import rig
+from somass.modules.single.tracking import settle_tips
+from somass.modules.single.views import PartView, ReachResult, Servo
+from somass.registry import ModuleFailure, behaviour, param
+
+MIN_ELEVATION = 12.0    #: degrees: a camera lower than this sees the approach plane nearly edge-on (§4.7)
+#: The least sine of the elevation the first T is built with: the descent's image gives the elevation only
+#: roughly (cos is flat near 0°), and a near-zero sine would make T nearly singular; the servo then refines
+#: it (set with the colourless-pixel tracking, commit c99bb19).
+MIN_ROUGH_SIN = 0.25
+FEEL_IN = 10.0          #: mm further in before feeling across the face, so the fingers are well on it
+TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
+
+
+@behaviour(
+    "hand-approach",
+    objective="Move the hand close to the part's top edge: down h, servo to the approach point, rotate parallel "
+              "to the edge, down near the part, servo to the near point.",
+    params=(param("edge", "value", doc="PartView from find-part"),),
+    assumptions=("the hand is 2h above the part's top", "the camera does not move", "the part's height is known"),
+    uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel", "hand-move-down-close", "hand-move"),
+    failures=("the camera is near the horizontal", "hand-move-above did not converge"),
+    section="§4.4.1, §7.3, figure 4-10, appendix A", family=FAMILY, level="ground",
+    returns="ReachResult: the hand's final x, y, yaw and the grasped cube's centre",
+)
+def hand_approach(ctx, view: PartView) -> ReachResult:
+    hand, gripper, _, _ = rig(ctx)
+    shape = ctx.hand_shape
+    servo = Servo(view.tips)
+    top = float(hand.here().position[2]) - 2 * H           # head-follow-hand-to left the hand 2h above the top
+    settle_tips(ctx, servo)
+    # down half the height: the image of a known vertical move (§4.4.1, hand-move-down-half)
+    m0 = servo.tips.mid
+    ctx.call("hand-move-track", (0.0, 0.0, -H), servo)
+    down = servo.tips.mid - m0
+    span = gripper.width + shape.finger_thickness
+    # T₁: the descent's image gives the elevation only roughly (cos is flat near 0°); the servo refines it
+    view_el = sv.elevation(servo.tips.vector, span, down, H)
+    rough = sv.Elevation(view_el.scale, max(view_el.sin, MIN_ROUGH_SIN), view_el.cos)
+    yaw = hand.here().yaw
+    servo.T = sv.first_estimate(servo.tips.vector, span, rough, yaw)
+    # choose the edge again through T: the ±40° extension (figure 4-15)
+    edge, chose = view.edge, "fingertips"
+    if view.other is not None:
+        ay = sv.hand_axes(yaw)[1]
+        ta = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.edge.vector)))
+        tb = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.other.vector)))
+        if tb < ta:
+            edge, chose = view.other, "map"
+    a = edge.midpoint - down                       # the approach point: h above the edge's midpoint
+    servo.first_moves = ctx.call("hand-move-above", a, servo)
+    # the refined T tells the elevation well: the foreshortening of the hand's x against its y (§4.4.3, §4.7)
+    ax0, ay0 = sv.hand_axes(yaw)
+    sin_el = min(1.0, float(np.linalg.norm(servo.T @ ax0)) / max(float(np.linalg.norm(servo.T @ ay0)), TINY))
+    elevation = math.degrees(math.asin(sin_el))
+    if elevation < MIN_ELEVATION:
+        raise ModuleFailure("hand-approach", f"the camera is near the horizontal (about {elevation:.0f}° down): "
+                                             "the approach plane is seen edge-on (§4.7)")
+    ctx.call("hand-rotate-to-parallel", edge, servo)
+    # down close to the near point, then servo to it
+    m1 = servo.tips.mid
+    ctx.call("hand-move-track", (0.0, 0.0, -(H - NEAR)), servo)
+    down2 = servo.tips.mid - m1
+    # The edge's midpoint again, now that T is known: half a cube along the edge from the top corner (the
+    # outline's most reliable point), rather than halfway to a far corner that noise or a neighbour can move.
+    along = sv.plane_direction(servo.T, edge.vector)
+    mid_px = np.asarray(edge.start, float) + servo.T @ (0.5 * ctx.cube * along)
+    b = mid_px - down2 * (NEAR / (H - NEAR))
+    ctx.call("hand-move-above", b, servo)
+    # The servo put the centre of the fingertips' *visible* faces over the edge's midpoint; the tool
+    # point is behind it, as seen from the camera (the hand's own geometry).  The grasped cube's
+    # centre is then half a cube inward from the edge: the side the camera is on.
+    here = hand.here()
+    ax, ay = sv.hand_axes(here.yaw)
+    toward = sv.plane_direction(servo.T, np.array([0.0, 1.0]))        # image-down: towards the camera
+    edge_mid = np.asarray(here.position[:2]) + sv.visible_tip_offset(toward, ax, ay, shape.finger_width,
+                                                                            shape.finger_thickness)
+    inward = ax if float((servo.T @ ax)[1]) > 0 else -ax
+    # feel for the top: was the camera's edge the grasped cube's? (a cube behind it can hide it)
+    stepped = ctx.call("hand-move-down-close", top, inward)
+    if stepped > 0:
+        # The closed fingers' leading side met the top face's far edge within the last step.  The edge the
+        # camera took was another cube's, so its middle does not say where the face is sideways either:
+        # feel across the face for its sides.
+        probe = np.asarray(hand.here().position[:2])
+        edge_mid = probe + (shape.finger_width / 2.0 - PROBE_STEP / 2.0) * inward
+        ctx.call("hand-move", *(float(v) for v in (FEEL_IN * inward)), 0.0)
+        hand.wait()
+        side = feel_across(ctx, top, ay)
+        if side is not None:
+            edge_mid = edge_mid + side * ay
+        back = edge_mid - np.asarray(hand.here().position[:2])
+        ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
+        hand.wait()
+    cx, cy = edge_mid + 0.5 * ctx.cube * inward
+    return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
+                       servo.rotations, servo.recoveries, elevation, chose)

@@ -1,0 +1,127 @@
+"""find-part: the part below the hand and its top edge, in the picture (thesis §4.3, §4.6, §4.8, §7.3, appendix A).
+
+The module repeats find-hand's two pictures (fingers closed and open) itself,
+because it needs them: their combination is the view below the hand with
+neither finger hiding the part (:func:`~.views.without_fingers`).  It then
+thresholds a window where the part's top should be, takes the object nearest
+that place, its top corner, and the edge there most parallel to the
+fingertips.  It segments with the chapter-8 pipeline directly, with a corner
+filter scaled to the cube, rather than through ``get-blocks`` (whose fixed
+filter and closing suit the stereo blocks of chapter 7).
+
+Every size below is in cube sizes or mm at the hand, turned into pixels by
+the fingertip span's image (``s``, px per mm): nothing depends on where the
+camera is.  The sizes were set on the default and reach cells' chair and
+plan56 runs while ``reach`` was built (commits db07de9, e92c294, 8e0000d,
+b18bd1f, 8ed5a3c, 72fb63d; ``docs/reach.md``), not fitted by a search.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from somass.modules.single import servo as sv
+from somass.modules.single.design import FAMILY, H, MARKER_HEIGHT
+from somass.modules.single.hand import HAND_PICTURE_USES, hand_pictures
+from somass.modules.single.pictures import rig, size
+from somass.modules.single.views import ImageEdge, PartView, top_edges, without_fingers
+from somass.registry import ModuleFailure, behaviour
+from somass.vision.pipeline import analyse
+
+TRIES = 3               #: find-part looks this many times (a new pair of pictures each) before it fails
+#: The search window round the expected top, in mm at the hand: this far either side of it, ...
+HALF_WIDTH = 90
+ABOVE = 50              #: ... this far above it (a part lying a little behind) ...
+ABOVE_TIPS = 20         #: ... but from at least this far above the fingertips (a steep view puts the part up there)
+BELOW = 170             #: ... and this far below it (a part lying in front, nearer the camera; and a long part)
+MIN_WINDOW = 8          #: pixels: a window narrower or shorter than this is outside the picture
+CLOTH_PERCENTILE = 50   #: the window's median is the black cloth (the part covers less than half of it) ...
+PART_PERCENTILE = 99    #: ... and its 99th percentile the part's brightest wood
+MIN_CONTRAST = 25       #: grey levels between the cloth and the part below which thresholding fails (§4.7)
+WORM_PER_CUBE = 3.0     #: the corner filter's worm is a third of the cube's image (§8.5's w, scaled) ...
+WORM_MIN, WORM_MAX = 3, 10  #: ... within these pixels (the thesis's fixed worm suits one image scale only)
+WORM_ARC = 0.7          #: the corner filter's arc threshold a as a share of w (§8.5)
+MIN_SIDE = 0.3          #: cubes: an object smaller than this square is noise or a fingertip
+MIN_CORNERS = 3         #: an outline with fewer corners is not a part's silhouette
+CUT_MARGIN = 1          #: pixels: an outline this close to the window's top was cut by it
+MIN_EDGE = 0.35         #: cubes: the shortest top edge taken (a spurious corner makes a shorter one)
+EDGE_FIT = 0.6          #: cubes of boundary fitted next to the corner to re-aim an edge with a step in it
+MAX_EDGE = 2.6          #: cubes: the longest top edge taken (the ell's three cubes seen obliquely)
+#: degrees: the largest angle between the edge and the fingertip line in the image; so wide because
+#: hand-approach chooses again through T (the ±40° extension, figure 4-15; commit b18bd1f).
+MAX_TILT = 80.0
+
+
+@behaviour(
+    "find-part",
+    objective="Look for a part underneath the hand and return its top edge: find the hand, threshold a window "
+              "below it, take the object nearest the hand, its top corner and the edge there most parallel "
+              "to the fingertips; up to 3 tries.",
+    params=(),
+    assumptions=("the camera aims at the part (head-look-down)", "the part is near the hand and does not overlap "
+                 "other parts in the picture", "the part stands out from the dark table"),
+    uses=HAND_PICTURE_USES + ("find-hand-marker",),
+    failures=("no good edge below the hand in 3 tries", "low contrast: the part does not stand out from the table"),
+    section="§4.3, §4.6, §4.8, §7.3, appendix A", family=FAMILY, level="ground",
+    returns="PartView (top corner, the chosen edge and the other edge at the corner)",
+)
+def find_part(ctx) -> PartView:
+    _, gripper, _, cam = rig(ctx)
+    W, Hh = size(cam)
+    cube = ctx.cube
+    why = "nothing below the hand"
+    for _attempt in range(TRIES):
+        tips, closed, opened = hand_pictures(ctx)
+        s = tips.span / (gripper.width + ctx.hand_shape.finger_thickness)      # px per mm at the hand
+        mid = tips.mid
+        # Where the top should be: 2h below the fingertips.  The marker is MARKER_HEIGHT above them, so
+        # the image of "down" is known before the hand has moved; a part lying further off (behind, in
+        # the picture higher up) is told apart by that.
+        up = ctx.call("find-hand-marker") - mid
+        expect = mid - up * (2 * H / MARKER_HEIGHT)
+        x0 = int(max(0, expect[0] - HALF_WIDTH * s))
+        x1 = int(min(W, expect[0] + HALF_WIDTH * s))
+        y0 = int(max(0, min(expect[1] - ABOVE * s, mid[1] - ABOVE_TIPS * s)))   # a steep view puts the part up by the tips
+        y1 = int(min(Hh, expect[1] + BELOW * s))
+        if x1 - x0 < MIN_WINDOW or y1 - y0 < MIN_WINDOW:
+            why = "the view below the hand is outside the picture"
+            continue
+        win = (x0, y0, x1 - x0, y1 - y0)
+        g = without_fingers(tips, closed, opened)
+        sub = g[y0:y1, x0:x1]
+        lo, hi = np.percentile(sub, (CLOTH_PERCENTILE, PART_PERCENTILE))
+        if hi - lo < MIN_CONTRAST:
+            raise ModuleFailure("find-part", f"low contrast: the part does not stand out from the table "
+                                             f"({hi - lo:.0f} grey levels)")
+        w = int(min(WORM_MAX, max(WORM_MIN, round(cube * s / WORM_PER_CUBE))))   # the corner filter's worm (§8.5)
+        scene = analyse(g, window=win, min_area=(MIN_SIDE * cube * s) ** 2, w=w, a=WORM_ARC * w)
+        best, best_d = None, math.inf
+        for o in scene.objects:
+            if len(o.corners) < MIN_CORNERS:
+                continue
+            ys = o.boundary[:, 1]
+            if int(ys.min()) <= y0 + CUT_MARGIN:  # cut by the window: another part behind, or the hand
+                continue
+            i = int(np.argmin(o.corners[:, 1]))
+            top = o.corners[i].astype(float)
+            dist = float(np.hypot(*(top - expect)))
+            if dist < best_d:
+                best, best_d, best_i = o, dist, i
+        if best is None:
+            why = "no object below the hand"
+            continue
+        pair = top_edges(best, best_i, MIN_EDGE * cube * s, EDGE_FIT * cube * s)
+        if pair is None:
+            why = "the object below the hand has no corners"
+            continue
+        u = tips.vector
+        def tilt(e: ImageEdge) -> float:
+            return abs(sv.line_angle(u, e.vector))
+        a, b = sorted(pair, key=tilt)
+        if not (MIN_EDGE * cube * s <= a.length <= MAX_EDGE * cube * s) or tilt(a) > MAX_TILT:
+            why = f"no good edge (length {a.length:.0f} px, {tilt(a):.0f}° from the fingertips)"
+            continue
+        good_b = MIN_EDGE * cube * s <= b.length <= MAX_EDGE * cube * s
+        return PartView(tuple(best.corners[best_i].astype(float)), a, b if good_b else None, tips, scene.threshold)
+    raise ModuleFailure("find-part", f"no good edge below the hand in {TRIES} tries ({why})")

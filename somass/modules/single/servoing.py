@@ -1,0 +1,134 @@
+"""The image-plane servo's moves: hand-move-above and hand-rotate-to-parallel (thesis §4.4.1, §4.4.2, figure 7-3).
+
+Both work in image coordinates through the map T (:mod:`.servo`), which they
+improve from every move they see (self-calibration, §4.2): no camera pose,
+no calibration.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from somass.modules.single import servo as sv
+from somass.modules.single.design import FAMILY
+from somass.modules.single.pictures import rig
+from somass.modules.single.tracking import settle_tips
+from somass.modules.single.views import ImageEdge, Servo
+from somass.registry import ModuleFailure, behaviour, param
+
+MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remaining move is smaller
+PX_TOL = 0.7            #: pixels: ... or when the image error is below the centroids' noise
+MIN_UPDATE = 2.0        #: mm: shorter moves do not update T (their image is mostly centroid noise)
+MAX_MOVES = 10          #: hand-move-above gives up after this many moves
+MAX_TRAVEL = 75.0       #: mm: hand-move-above never goes further than this (the part is within ±30 mm, §4.8)
+WITHIN = 2.0            #: mm: the estimated error at which moves are counted "to 2 mm" (figure 4-14, §4.7)
+#: mm added to twice MOVE_TOL for the last move's noise floor: a servo still this close after MAX_MOVES is
+#: at the centroids' noise and stops as converged (set by hand with the first reach, commit db07de9).
+NOISE_FLOOR_EXTRA = 0.5
+MAX_STEP = 60.0         #: mm: the longest single servo move (a mistaken first T must not throw the hand far)
+MIN_GAUGED_TURN = 1.0   #: degrees: a smaller commanded turn is too small to measure the rotation gain from
+MIN_GAIN, MAX_GAIN = 0.33, 3.0  #: the measured turn per commanded degree is kept within these
+PARALLEL_TOL = 0.8      #: degrees: parallel enough to stop (figure 7-3's criterion)
+PARALLEL_LAST_TOL = 2.5  #: degrees: after MAX_ROTATIONS, parallel enough to go on
+MAX_TURN = 65.0         #: degrees: a larger total turn means the part is turned past ±45° or the edge is wrong
+MAX_ROTATION = 15.0     #: degrees: the largest single turn
+ROTATE_DAMPING = 0.8    #: the share of the measured misalignment each turn corrects
+MAX_ROTATIONS = 8       #: hand-rotate-to-parallel gives up after this many turns
+
+
+@behaviour(
+    "hand-move-above",
+    objective="Servo the hand in the approach plane until the midpoint of its fingertips is at dest in the image: "
+              "move by T⁻¹v, observe the move, update T (equations 4.1-4.5).",
+    params=(param("dest", "value", doc="(x, y) image point"),
+            param("servo", "value", doc="the Servo state: fingertips and the current estimate of T")),
+    assumptions=("the camera does not move", "T is a fair first estimate (from the fingertip vector)"),
+    uses=("hand-move-track",),
+    failures=("did not converge in 10 moves",),
+    section="§4.4.1, §4.4.2, appendix A", family=FAMILY, level="ground",
+    returns="the number of moves made",
+)
+def hand_move_above(ctx, dest, servo: Servo) -> int:
+    dest = np.asarray(dest, dtype=float)
+    moves, within2, start_xy = 0, None, None
+    for _ in range(MAX_MOVES + 1):
+        v = dest - servo.tips.mid
+        m = np.linalg.solve(servo.T, v)
+        err = float(np.linalg.norm(m))
+        if within2 is None and err < WITHIN:
+            within2 = moves
+        if err < MOVE_TOL or float(np.linalg.norm(v)) < PX_TOL:
+            break
+        if moves == MAX_MOVES:
+            if err < 2.0 * MOVE_TOL + NOISE_FLOOR_EXTRA:        # at the centroids' noise floor: as good as it gets
+                break
+            raise ModuleFailure("hand-move-above", f"did not converge in {MAX_MOVES} moves "
+                                                   f"(still {float(np.linalg.norm(v)):.1f} px from the goal)")
+        n = float(np.linalg.norm(m))
+        if n > MAX_STEP:
+            m = m * (MAX_STEP / n)
+        here = np.asarray(ctx.hand().here().position[:2])
+        if start_xy is None:
+            start_xy = here
+        if float(np.linalg.norm(here + m - start_xy)) > MAX_TRAVEL:
+            raise ModuleFailure("hand-move-above", f"the goal is more than {MAX_TRAVEL:.0f} mm away: "
+                                                   "the fingertips or the edge were mistaken")
+        before = servo.tips.mid
+        ctx.call("hand-move-track", (float(m[0]), float(m[1]), 0.0), servo)
+        seen = servo.tips.mid - before
+        moves += 1
+        predicted = servo.T @ m
+        if moves == 1 and float(seen @ predicted) < 0:
+            servo.T = -servo.T          # the camera looks from the other side: the first estimate's sign was wrong
+        if float(np.linalg.norm(m)) >= MIN_UPDATE:
+            servo.T = sv.update(servo.T, m, seen)   # a shorter move is mostly centroid noise
+    servo.moves += moves
+    servo.moves_to_2mm = servo.moves_to_2mm or (within2 if within2 is not None else moves)
+    return moves
+
+
+@behaviour(
+    "hand-rotate-to-parallel",
+    objective="Rotate the hand until its fingertip line is parallel to the part's edge, tracking the fingertips.",
+    params=(param("edge", "value", doc="ImageEdge: the part's top edge"),
+            param("servo", "value", doc="the Servo state (T maps approach-plane directions to the image)")),
+    assumptions=("the hand is empty, above the part", "the camera does not move"),
+    uses=("hand-rotate", "camera-track-tips", "find-hand"),
+    failures=("not parallel after 8 rotations",),
+    section="§4.4.2, §7.3, figure 7-3, appendix A", family=FAMILY, level="ground",
+    returns="the rotation made in all (degrees)",
+)
+def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
+    hand, _, _, _ = rig(ctx)
+    e = sv.plane_direction(servo.T, edge.vector)
+    total = 0.0
+    gain = 1.0                 # measured turn per commanded degree: T is affine-accurate only, angles are not
+    last = None
+    for _ in range(MAX_ROTATIONS):
+        t = sv.plane_direction(servo.T, servo.tips.vector)
+        dr = sv.line_angle(t, e)
+        if last is not None and abs(last[1]) > MIN_GAUGED_TURN:
+            seen = last[0] - dr                       # how much the measured misalignment fell
+            gain = min(MAX_GAIN, max(MIN_GAIN, seen / last[1])) if seen * last[1] > 0 else gain
+        if abs(dr) < PARALLEL_TOL:
+            return total
+        dr_cmd = dr / gain
+        if abs(total + dr) > MAX_TURN:
+            raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
+                                                           "the part is turned further than ±45° or the edge is wrong")
+        cmd = max(-MAX_ROTATION, min(MAX_ROTATION, ROTATE_DAMPING * dr_cmd))   # damped: the tip centroids jitter by a pixel as the tips turn
+        last = (dr, cmd)
+        ctx.call("hand-rotate", cmd)
+        tips = ctx.call("camera-track-tips", servo.tips, servo.threshold)
+        if tips is None:
+            hand.wait()
+            servo.recoveries += 1
+            servo.tips = ctx.call("find-hand")
+            settle_tips(ctx, servo)
+            tips = servo.tips
+        servo.tips = tips
+        servo.rotations += 1
+        total += cmd
+    t = sv.plane_direction(servo.T, servo.tips.vector)
+    if abs(sv.line_angle(t, e)) < PARALLEL_LAST_TOL:
+        return total
+    raise ModuleFailure("hand-rotate-to-parallel", f"not parallel to the edge after {MAX_ROTATIONS} rotations")
