@@ -4,15 +4,25 @@ It walks the AST: reals are floats, transformations are
 :class:`~somass.geometry.Transform` (mm, degrees), ``:`` is composition.
 A type or domain error is an :class:`EvalError` carrying the span, which the
 interpreter turns into a plan failure at that line.
+
+Every value it returns is finite: an operation or function whose result
+overflows to infinity or is not a number (``1e308*2``, ``RZ(1e308*2)``) is an
+:class:`EvalError` at that operation, and so is reading a variable that
+holds a non-finite value, so no ``inf`` or ``nan`` ever reaches a module or
+a ``FOR`` loop (limits: docs/limits.md).
 """
 from __future__ import annotations
 
+import math
 from typing import Callable
+
+import numpy as np
 
 from somass.lang import ast
 from somass.lang.builtins import CONSTANTS, function
 from somass.lang.errors import Span
 from somass.geometry import Transform
+from somass.lang.limits import finite_transform
 
 
 class EvalError(Exception):
@@ -33,8 +43,30 @@ def _tf(v, span: Span, what: str) -> Transform:
     return v
 
 
+def _finite(v, span: Span, what: str):
+    """*v* when it is finite; an :class:`EvalError` naming *what* produced it otherwise."""
+    if isinstance(v, Transform):
+        if not finite_transform(v):
+            raise EvalError(span, f"{what} is not a finite transformation (a number in it overflowed)")
+    elif isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isfinite(v):
+        raise EvalError(span, f"{what} is not a finite number ({v}: the arithmetic overflowed)")
+    return v
+
+
 def evaluate(e, lookup: Callable[[str, Span], object]):
-    """The value of expression *e*; *lookup(name, span)* gives a variable's value (or raises EvalError)."""
+    """The value of expression *e*, always finite; *lookup(name, span)* gives a variable's value (or raises EvalError)."""
+    if isinstance(e, ast.Num):
+        return _finite(e.value, e.span, "the number")
+    if isinstance(e, ast.Var):
+        return _finite(_evaluate(e, lookup), e.span, f"'{e.name}'")
+    if isinstance(e, ast.Func):
+        return _finite(_evaluate(e, lookup), e.span, f"the value of {e.name.upper()}(…)")
+    if isinstance(e, ast.BinOp):
+        return _finite(_evaluate(e, lookup), e.span, f"the result of '{e.op}'")
+    return _finite(_evaluate(e, lookup), e.span, "the result")
+
+
+def _evaluate(e, lookup: Callable[[str, Span], object]):
     if isinstance(e, ast.Num):
         return e.value
     if isinstance(e, ast.Var):
@@ -53,14 +85,20 @@ def evaluate(e, lookup: Callable[[str, Span], object]):
             v = evaluate(a, lookup)
             what = f"argument {i} of {b.name}"
             vals.append(_tf(v, a.span, what) if k.value == "transform" else _num(v, a.span, what))
-        return b.impl(*vals)
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported by _finite, by name
+                return b.impl(*vals)
+        except (ValueError, ArithmeticError) as exc:  # e.g. INVERSE of a singular matrix
+            raise EvalError(e.span, f"{b.name}(…) cannot be computed: {exc}") from None
     if isinstance(e, ast.Unary):
         v = _num(evaluate(e.operand, lookup), e.operand.span, f"the operand of '{e.op}'")
         return -v if e.op == "-" else v
     if isinstance(e, ast.BinOp):
         left, right = evaluate(e.left, lookup), evaluate(e.right, lookup)
         if e.op == ":":
-            return _tf(left, e.left.span, "the left of ':'") @ _tf(right, e.right.span, "the right of ':'")
+            a, b = _tf(left, e.left.span, "the left of ':'"), _tf(right, e.right.span, "the right of ':'")
+            with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported by _finite, by name
+                return a @ b
         a = _num(left, e.left.span, f"the left of '{e.op}'")
         b = _num(right, e.right.span, f"the right of '{e.op}'")
         if e.op == "+":
