@@ -229,7 +229,8 @@ class Pushers:
         v = self.speed_hint + (2.0 * self.hand_geometry.finger_speed if self.jaw_moving else 0.0)
         for pusher, x, y, ang, lo, hi, on in self._pusher_targets():
             mask = levels_mask(lo, hi, self.physics.level) if on else 0
-            if mask and self._gap(x, y, ang, pusher.dims, mask) < CONTACT_MARGIN + NEAR_MARGIN + max(v, pusher.speed) * horizon:
+            reach = CONTACT_MARGIN + NEAR_MARGIN + max(v, pusher.speed) * horizon
+            if mask and self._gap(x, y, ang, pusher.dims, mask) < reach:
                 return True
         return False
 

@@ -72,8 +72,9 @@ class Settling:
             if s.stable:
                 break
             px, py = tip_over(p, s)
+            on = ", ".join(s.supporters) or "nothing"
             self.events.append(Event(self.now, "topple", p.name, (px, py, p.bottom),
-                                     f"{cause}: centre of mass off its support on {', '.join(s.supporters) or 'nothing'}"))
+                                     f"{cause}: centre of mass off its support on {on}"))
         else:
             p.z = settle(p, self._others(p.name), self.surfaces).z
         self._add_body(p)

@@ -1,14 +1,12 @@
-"""The physical half of the cell (issue 4): contact, snaps, topples, errors, determinism, cell files, scoring."""
+"""The physical half of the cell: contact, snaps, topples, errors, determinism, cell files, scoring."""
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pytest
 
 from sim.adept import AdeptArm, AdeptErrors, AdeptGripper, SweepEdge, decompose
 from sim.cell import build
-from sim.cellfile import CellError, load, parse
+from sim.cellfile import CellError, load
 from sim.config import RegraspTable
 from sim.part import ROTATIONS, Part, split_rotation
 from sim.score import Target, score
