@@ -12,13 +12,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-sim_cell = pytest.importorskip("sim.cell")
-
-from somass.geometry import Transform  # noqa: E402
-from somass.vision.fingertips import find_fingertips  # noqa: E402
-from somass.vision.marker import find_hand_marker  # noqa: E402
-from somass.vision.motion import find_moving  # noqa: E402
-from somass.vision.pipeline import analyse  # noqa: E402
+# The simulator is part of this project, not an optional extra: a failure to
+# import it is a failure of these tests, never a skip.
+import sim.cell as sim_cell
+from somass.geometry import Transform
+from somass.vision.fingertips import find_fingertips
+from somass.vision.marker import find_hand_marker
+from somass.vision.motion import find_moving
+from somass.vision.pipeline import analyse
 
 ROOT = Path(__file__).resolve().parents[2]
 B4 = (260.0, 480.0, 60.0)      # b4.get in the default cell
