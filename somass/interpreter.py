@@ -30,6 +30,7 @@ from somass.context import Context
 from somass.lang import ast
 from somass.lang.errors import Span
 from somass.lang.evaluate import EvalError, evaluate, truth
+from somass.lang.limits import argument_problem, written_problem
 from somass.geometry import Transform
 from somass.registry import ModuleFailure, ModuleSpec, Ref, Registered, Registry, SpecError, UndeclaredCall, default_registry
 
@@ -331,6 +332,10 @@ class Interpreter:
                 args.append(self._ref(a.name))
             else:
                 args.append(self.evaluate(a))
+        # Nothing non-finite or out of any arm's reach crosses into a module (limits, docs/limits.md).
+        bad = argument_problem(spec.params, args, c.args)
+        if bad is not None:
+            raise PlanFailure(self.path, bad[0].span.line, spec.name, bad[1], bad[0].span.col)
         shown = [jsonable(a) if not isinstance(a, Ref) else
                  {"ref": a.name, "value": jsonable(self.vars.get(a.name.lower()))} for a in args]
         record = TraceRecord(c.span.line, spec.name, shown, None, self.now())
@@ -344,6 +349,9 @@ class Interpreter:
             self._file(record, {"failed": msg}, args)
             raise PlanFailure(self.path, c.span.line, spec.name, msg, c.span.col) from exc
         self._file(record, jsonable(result), args)
+        wrote = written_problem(args)  # ... nor back out of one into the plan's variables
+        if wrote is not None:
+            raise PlanFailure(self.path, c.span.line, spec.name, wrote, c.span.col)
 
     def _file(self, record: TraceRecord, result: Any, args: list) -> None:
         record.result = result

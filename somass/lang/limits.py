@@ -72,7 +72,7 @@ def finite_transform(t) -> bool:
 
 
 def value_problem(v) -> str | None:
-    """Why *v* cannot be handed to (or taken back from) a module, or None when it can.
+    """Why *v* cannot be handed to (or taken back from) a module, as a phrase starting "is", or None.
 
     A real must be finite with ``|v| <= MAX_CALL_REAL``; a transformation
     finite, with its position within :data:`MAX_COORDINATE_MM` of the base.
@@ -84,17 +84,58 @@ def value_problem(v) -> str | None:
         return None
     if isinstance(v, (int, float)):
         if not math.isfinite(v):
-            return f"{v} is not a finite number"
+            return f"is {v}, not a finite number"
         if abs(v) > MAX_CALL_REAL:
-            return f"{v:g} is beyond the range a module can use (at most {MAX_CALL_REAL:g} in size)"
+            return f"is {v:g}, beyond the range a module can use (at most {MAX_CALL_REAL:g} in size)"
         return None
     if isinstance(v, Transform):
         if not finite_transform(v):
-            return "the location is not finite (it holds inf or nan)"
+            return "is not a finite location (it holds inf or nan)"
         x, y, z = (float(c) for c in v.position)
         d = math.sqrt(x * x + y * y + z * z)
         if d > MAX_COORDINATE_MM:
-            return (f"the location is {d:.4g} mm away, outside the arm's reach "
+            return (f"is {d:.4g} mm away, outside the arm's reach "
                     f"(no location is more than {MAX_COORDINATE_MM:g} mm from the base)")
         return None
+    return None
+
+
+def argument_problem(params, args, nodes) -> tuple[object, str] | None:
+    """The first argument a module cannot be given, as (its AST node, message), or None.
+
+    *params* are the module's spec parameters, *args* the values (a written
+    parameter's :class:`~somass.registry.Ref` is checked for what it holds
+    now only when the module also reads it), *nodes* the argument expressions.
+    """
+    from somass.lang import ast
+    from somass.registry import Mode, Ref
+
+    for i, (p, v, node) in enumerate(zip(params, args, nodes), start=1):
+        if isinstance(v, Ref):
+            if p.mode is not Mode.INOUT:
+                continue
+            try:
+                v = v.get()
+            except Exception:  # no value yet: the module itself says so, by name
+                continue
+        problem = value_problem(v)
+        if problem is not None:
+            who = node.name if isinstance(node, ast.Var) else f"argument {i} ({p.name})"
+            return node, f"{who} {problem}"
+    return None
+
+
+def written_problem(args) -> str | None:
+    """Why a value a module wrote back through a by-reference argument cannot be kept, or None."""
+    from somass.registry import Ref
+
+    for v in args:
+        if isinstance(v, Ref):
+            try:
+                value = v.get()
+            except Exception:  # the module wrote nothing: nothing to check
+                continue
+            problem = value_problem(value)
+            if problem is not None:
+                return f"wrote {v.name}, which {problem}"
     return None
