@@ -1,9 +1,9 @@
 """The layers hold: import-linter's contracts in pyproject.toml pass, and each of them can fail.
 
-The contracts (docs/architecture.md, "Layers and the seam") are the seam
-itself — only ``somass.cli`` imports ``sim``; ``sim`` sees nothing of
-``somass`` but the geometry and the device protocols, which are leaves — and
-the two library rules: ``somass.vision`` is an image library (no behavioural
+The contracts (docs/architecture.md §2) are the seam itself — only
+``somass.cli`` imports ``sim``; ``sim`` sees nothing of ``somass`` but the
+geometry, the device protocols and the nominal cell loader, which are leaves —
+and the two library rules: ``somass.vision`` is an image library (no behavioural
 module, no registry) and the planner imports no behavioural module.
 
 The first test runs ``lint-imports`` on the project.  The others run it, with
@@ -47,10 +47,11 @@ def _lint(cwd: Path, pythonpath: Path | None = None) -> subprocess.CompletedProc
 
 
 def _verdicts(out: str) -> dict[str, str]:
-    """Contract name -> KEPT or BROKEN, from lint-imports' summary."""
+    """Contract name -> KEPT or BROKEN, from lint-imports' summary (which wraps long names)."""
+    flat = " ".join(out.split())
     found = {}
     for name in _contract_names():
-        m = re.search(re.escape(name) + r" (KEPT|BROKEN)", out)
+        m = re.search(re.escape(name) + r" (KEPT|BROKEN)", flat)
         found[name] = m.group(1) if m else "missing"
     return found
 
@@ -60,7 +61,7 @@ def test_the_project_keeps_every_contract():
     out = r.stdout + r.stderr
     assert r.returncode == 0, out
     assert set(_verdicts(out).values()) == {"KEPT"}, out
-    assert f"Contracts: {len(_contract_names())} kept, 0 broken." in out
+    assert f"Contracts: {len(_contract_names())} kept, 0 broken." in " ".join(out.split())
 
 
 def test_every_source_file_is_in_the_graph():
@@ -82,23 +83,31 @@ CLEAN = {
     "somass/cli.py": "import sim.world\nimport somass.modules\n",
     "somass/geometry.py": "",
     "somass/devices.py": "import somass.geometry\n",
+    "somass/boundedread.py": "",
+    "somass/cellfile/__init__.py": "from somass.cellfile import load\n",
+    "somass/cellfile/load.py": "import somass.boundedread\nimport somass.devices\nimport somass.geometry\n",
     "somass/registry.py": "",
     "somass/modules/__init__.py": "import somass.registry\nimport somass.vision\nimport somass.devices\n",
     "somass/vision/__init__.py": "import somass.geometry\n",
-    "somass/planner/__init__.py": "import somass.geometry\n",
+    "somass/planner/__init__.py": "import somass.geometry\nimport somass.cellfile\n",
     "somass/lang.py": "import somass.registry\n",
     "somass/interpreter.py": "",
     "sim/__init__.py": "",
     "sim/world.py": "import somass.geometry\nimport somass.devices\n",
+    "sim/cell.py": "from somass.cellfile.load import x\n",
 }
 
-#: Per contract (by its position in pyproject.toml): a file to add to CLEAN that breaks it.
+#: Planted violations: (the contract's position in pyproject.toml, a file to add to CLEAN or replace in it).
 PLANTED = [
-    ("somass/run.py", "import sim.world\n"),             # the seam: only cli imports sim
-    ("sim/cell.py", "import somass.lang\n"),             # sim imports only geometry and devices
-    ("somass/geometry.py", "import somass.interpreter\n"),  # the seam's modules are leaves
-    ("somass/vision/ground.py", "import somass.registry\n"),
-    ("somass/planner/plan.py", "import somass.modules\n"),
+    (0, "somass/run.py", "import sim.world\n"),                  # only the CLI imports sim
+    (0, "somass/vision/render.py", "from sim import world\n"),
+    (1, "sim/score.py", "import somass.lang\n"),                 # sim imports only the seam's modules
+    (1, "sim/rig.py", "from somass.modules import reach\n"),
+    (2, "somass/geometry.py", "import somass.interpreter\n"),    # the seam's modules are leaves
+    (2, "somass/cellfile/load.py", "import somass.interpreter\n"),
+    (3, "somass/vision/ground.py", "import somass.registry\n"),  # vision is an image library
+    (3, "somass/vision/find.py", "from somass.modules import x\n"),
+    (4, "somass/planner/plan.py", "import somass.modules\n"),     # the planner imports no module
 ]
 
 
@@ -126,7 +135,7 @@ def _synthetic(tmp_path: Path, extra: tuple[str, str] | None = None) -> Path:
 
 
 def test_every_contract_has_a_planted_violation():
-    assert len(PLANTED) == len(_contract_names())
+    assert sorted({i for i, _, _ in PLANTED}) == list(range(len(_contract_names())))
 
 
 def test_the_synthetic_project_keeps_every_contract(tmp_path):
@@ -137,9 +146,9 @@ def test_the_synthetic_project_keeps_every_contract(tmp_path):
     assert f"Analyzed {len(CLEAN)} files" in out, out   # the synthetic tree, not the installed project
 
 
-@pytest.mark.parametrize("index", range(len(PLANTED)), ids=[p[0] for p in PLANTED])
-def test_a_planted_violation_breaks_its_contract(tmp_path, index):
-    root = _synthetic(tmp_path, PLANTED[index])
+@pytest.mark.parametrize("index,rel,text", PLANTED, ids=[p[1] for p in PLANTED])
+def test_a_planted_violation_breaks_its_contract(tmp_path, index, rel, text):
+    root = _synthetic(tmp_path, (rel, text))
     r = _lint(root, pythonpath=root)
     out = r.stdout + r.stderr
     assert r.returncode == 1, out
