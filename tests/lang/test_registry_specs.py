@@ -3,8 +3,11 @@ import inspect
 
 import pytest
 
-from somass.registry import (Kind, Mode, ModuleSpec, NotImplementedYet, Registry, SpecError, behaviour,
-                             default_registry, param)
+from somass.context import Context
+from somass.devices import Cell, MissingDevice
+from somass.geometry import Transform
+from somass.registry import (Kind, Mode, ModuleFailure, ModuleSpec, NotImplementedYet, Ref, Registry, SpecError,
+                             behaviour, default_registry, param)
 
 EXPECTED = {
     "sinit": [],
@@ -37,18 +40,49 @@ def test_implementation_signature_follows_the_spec(name):
     assert names == ["ctx"] + [p.name for p in reg.spec.params]
 
 
-@pytest.mark.parametrize("name", sorted(EXPECTED))
-def test_unimplemented_modules_say_so(name):
+def _plan_args(spec, box):
+    """Plausible plan arguments for *spec*: a location, 1.0, the symbol drop; Refs into *box* for written ones."""
+    args = []
+    for p in spec.params:
+        v = {Kind.TRANSFORM: Transform.xyz_rz(0.0, 300.0, 0.0, 0.0), Kind.REAL: 1.0, Kind.SYMBOL: "drop"}[p.kind]
+        if p.written:
+            box[p.name] = v
+            args.append(Ref(p.name, lambda n=p.name: box[n], lambda x, n=p.name: box.__setitem__(n, x)))
+        else:
+            args.append(v)
+    return args
+
+
+#: What each plan module does on a cell with no devices at all: a module that moves fails by name.
+DEVICELESS = [
+    ("sinit", ModuleFailure, "sinit: the cell has no arm with a gripper"),
+    ("zpatget", ModuleFailure, "zpatget: the cell has no arm with a gripper"),
+    ("zget", ModuleFailure, "zget: the cell has no arm with a gripper"),
+    ("zpick", ModuleFailure, "zpick: the cell has no arm with a gripper"),
+    ("zmanip", ModuleFailure, "zmanip: the cell has no arm with a gripper"),
+    ("zput", ModuleFailure, "zput: the cell has no arm with a gripper"),
+    ("reach", MissingDevice, "has no manipulator arm"),
+]
+
+
+@pytest.mark.parametrize("name, error, fragment", DEVICELESS)
+def test_modules_fail_by_name_without_their_devices(name, error, fragment):
     reg = default_registry().lookup(name)
-    n = len(reg.spec.params)
-    try:
-        reg.impl(None, *([None] * n))
-    except NotImplementedYet as e:
-        assert e.module == name and "not implemented yet" in str(e)
-    except Exception:
-        pass  # a real implementation has landed and rejects our dummy arguments: fine
-    else:
-        pytest.fail(f"{name} pretended to succeed on dummy arguments")
+    with pytest.raises(error) as ei:
+        reg.impl(Context(Cell(clock=None, hand=None, gripper=None)), *_plan_args(reg.spec, {}))
+    assert fragment in str(ei.value)
+    assert not isinstance(ei.value, NotImplementedYet)
+
+
+def test_zjustz_needs_no_device_and_sets_the_height():
+    box = {}
+    reg = default_registry().lookup("zjustz")
+    reg.impl(Context(Cell(clock=None, hand=None, gripper=None)), *_plan_args(reg.spec, box))
+    assert box["loc"].position == (0.0, 300.0, 30.0)     # one cube up (n = 1, cube 30 mm)
+
+
+def test_every_expected_module_is_in_the_deviceless_table_or_computes():
+    assert {n for n, _, _ in DEVICELESS} | {"zjustz", "zpcalc"} == set(EXPECTED)
 
 
 def test_reach_uses_the_single_camera_modules():

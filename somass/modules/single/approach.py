@@ -34,7 +34,7 @@ TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
     "hand-approach",
     objective="Move the hand close to the part's top edge: down h, servo to the approach point, rotate parallel "
               "to the edge, down near the part, servo to the near point.",
-    params=(param("edge", "value", doc="PartView from find-part"),),
+    params=(param("view", "value", doc="PartView from find-part: the top corner and its edges"),),
     assumptions=("the hand is 2h above the part's top", "the camera does not move", "the part's height is known"),
     uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel", "hand-move-down-close", "hand-move"),
     failures=("the camera is near the horizontal", "hand-move-above did not converge"),
