@@ -51,8 +51,12 @@ def assumption(message: str) -> str:
 
 
 def outcome(result: dict) -> Outcome:
-    """Read a run's JSON summary (``somass run --json``)."""
-    verified = bool(result.get("verified"))
+    """Read a run's JSON summary (``somass run --json``).
+
+    A plan with no target to score against (no ``parts``) counts as verified
+    when it ran without error: there is nothing else to verify.
+    """
+    verified = bool(result.get("verified")) if result.get("parts") else bool(result.get("ok"))
     if "module" in result and result.get("error"):
         return Outcome(verified, result["module"] or PLAN, result.get("message") or result["error"])
     err = result.get("error")
