@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+NO_MOVE = 1e-9          #: mm²: a move this small says nothing about T (and would divide by ~0)
+
 
 @dataclass(frozen=True)
 class Elevation:
@@ -80,7 +82,7 @@ def update(T: np.ndarray, m: np.ndarray, observed: np.ndarray) -> np.ndarray:
     """Tᵢ₊₁ from Tᵢ, the move mᵢ made and the image motion v′ᵢ observed (equations 4.3-4.4)."""
     m = np.asarray(m, dtype=float)
     mm = float(m @ m)
-    if mm < 1e-9:
+    if mm < NO_MOVE:
         return T
     return T + np.outer(np.asarray(observed, dtype=float) - T @ m, m) / mm
 

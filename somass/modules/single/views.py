@@ -17,6 +17,12 @@ from somass.vision.pipeline import grey
 
 WHITE_CHROMA = 28       #: a colourless pixel's channels differ by less than this (grey levels)
 STEP_PX = 2.0           #: pixels: a boundary further than this from its corner-to-corner chord has a step in it
+FINGER_CHANGE = 12      #: grey levels of difference between the closed and open pictures that mark a finger
+FINGER_GROW = 5         #: pixels: the finger regions are dilated by this square, so no finger edge is left
+TRACK_MARGIN_MIN = 24   #: pixels: the least margin round both fingertips in the tracking window
+MIN_FIT_POINTS = 4      #: boundary points needed to re-aim a stepped edge by a line fit
+FIT_ACCURACY = 0.01     #: cv2.fitLine's radius and angle accuracy (its documented usual value)
+MIN_FIT_DISTANCE = 2.0  #: pixels: boundary points nearer the corner than this are left out of the fit
 
 
 @dataclass(frozen=True)
@@ -121,8 +127,8 @@ def white(bgr: np.ndarray) -> np.ndarray:
 def without_fingers(tips: Tips, closed: np.ndarray, opened: np.ndarray) -> np.ndarray:
     """The picture with the fingers open, where the open fingers are replaced by what the closed-finger
     picture shows there: neither finger hides the part (a steep view puts them over it, §4.7)."""
-    moved = changed(subtract_pictures(closed, opened), 12, 1)
-    moved = cv2.dilate(moved, np.ones((5, 5), np.uint8))
+    moved = changed(subtract_pictures(closed, opened), FINGER_CHANGE, 1)
+    moved = cv2.dilate(moved, np.ones((FINGER_GROW, FINGER_GROW), np.uint8))
     n, labels = cv2.connectedComponents(moved, connectivity=8)
     out = opened.copy()
     for b in (tips.left, tips.right):
@@ -136,7 +142,7 @@ def without_fingers(tips: Tips, closed: np.ndarray, opened: np.ndarray) -> np.nd
 def track_window(tips: Tips, frame: tuple[int, int]) -> tuple[int, int, int, int]:
     xs = [b.bbox[0] for b in (tips.left, tips.right)] + [b.bbox[0] + b.bbox[2] for b in (tips.left, tips.right)]
     ys = [b.bbox[1] for b in (tips.left, tips.right)] + [b.bbox[1] + b.bbox[3] for b in (tips.left, tips.right)]
-    m = max(24, max(tips.left.bbox[2], tips.left.bbox[3], tips.right.bbox[2], tips.right.bbox[3]))
+    m = max(TRACK_MARGIN_MIN, max(tips.left.bbox[2], tips.left.bbox[3], tips.right.bbox[2], tips.right.bbox[3]))
     x0, y0 = max(0, int(min(xs)) - m), max(0, int(min(ys)) - m)
     x1, y1 = min(frame[0], int(max(xs)) + m), min(frame[1], int(max(ys)) + m)
     return (x0, y0, max(1, x1 - x0), max(1, y1 - y0))
@@ -201,11 +207,11 @@ def fitted_end(outline, corner_i: int, step: int, end: tuple[float, float], reac
             break
         dev = max(dev, abs(float(chord[0] * (q[1] - here[1]) - chord[1] * (q[0] - here[0]))) / length)
         d = float(np.hypot(*(q - here)))
-        if 2.0 <= d <= reach:
+        if MIN_FIT_DISTANCE <= d <= reach:
             pts.append(q)
-    if dev < STEP_PX or len(pts) < 4:
+    if dev < STEP_PX or len(pts) < MIN_FIT_POINTS:
         return end
-    vx, vy, _, _ = cv2.fitLine(np.asarray(pts + [here], np.float32), cv2.DIST_L2, 0, 0.01, 0.01).ravel()
+    vx, vy, _, _ = cv2.fitLine(np.asarray(pts + [here], np.float32), cv2.DIST_L2, 0, FIT_ACCURACY, FIT_ACCURACY).ravel()
     u = np.array([vx, vy], float)
     if float(u @ (np.asarray(end) - here)) < 0:
         u = -u
