@@ -1,7 +1,7 @@
 """Package layout only; all metadata lives in pyproject.toml.
 
 The grammar is kept apart from the code, in ``grammar/`` at the top of the
-checkout (DESIGN §3), and is shipped inside the wheel as the data package
+checkout (docs/architecture.md §3), and is shipped inside the wheel as the data package
 ``somass.grammar`` so that a non-editable install finds it.  The bundled
 plans, figures and cells (``plans/``) ship the same way, as
 ``somass.data.plans``; ``somass/data/__init__.py`` finds them there.

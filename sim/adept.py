@@ -6,7 +6,7 @@ millimetre over the work space.  Both are drawn per seed
 (``sim.seeds.stream(seed, "adept")``).  ``here()`` reports what the
 controller believes — the commanded pose — never the truth.
 
-Motions are asynchronous (V+ forward processing, DESIGN §5): ``move_to``
+Motions are asynchronous (V+ forward processing, docs/architecture.md §5): ``move_to``
 starts a straight-line motion at ``speed`` and returns; the arm is a world
 actor, so the motion happens in :meth:`sim.world.World.advance`.
 

@@ -1,4 +1,4 @@
-"""A pinhole camera: pose, intrinsics K and image size (thesis §4.3, §4.4.3; DESIGN §6).
+"""A pinhole camera: pose, intrinsics K and image size (thesis §4.3, §4.4.3; docs/architecture.md §6).
 
 The thesis's camera is a Sony DXC-101P with a 16 mm lens: about 900 px of
 focal length at 512×512.  Its pose is never known to the software (§4.4,

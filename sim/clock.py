@@ -1,4 +1,4 @@
-"""The cell's clock: simulated time that passes only when a program waits (DESIGN §5).
+"""The cell's clock: simulated time that passes only when a program waits (docs/architecture.md §5).
 
 ``sleep(dt)`` is the world advancing by *dt*: the physics and every actor run
 meanwhile.  There are no wall-clock sleeps anywhere, so the same seed gives

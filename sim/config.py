@@ -1,4 +1,4 @@
-"""The physical constants of a simulated cell, as frozen values (DESIGN §6).
+"""The physical constants of a simulated cell, as frozen values (docs/architecture.md §6).
 
 They come from the cell file's ``[physics]``, ``[hand]``, ``[edge]`` and
 ``[regrasp_table]`` tables (``sim.cellfile``); the defaults here are the

@@ -1,4 +1,4 @@
-"""Faults injected into a built cell, never told to the modules (thesis §4.1.4, §4.7; DESIGN §6).
+"""Faults injected into a built cell, never told to the modules (thesis §4.1.4, §4.7; docs/architecture.md §6).
 
 The thesis measures reliability by counting runs in a cell that misbehaves
 the way real cells do: the RTX is inaccurate and has backlash (§5.6), the

@@ -1,4 +1,4 @@
-"""A camera device: optics on a head, a renderer, and the frame grabber's clock (thesis §4.3, §8.7; DESIGN §5).
+"""A camera device: optics on a head, a renderer, and the frame grabber's clock (thesis §4.3, §8.7; docs/architecture.md §5).
 
 This is what a behavioural module holds as a :class:`somass.devices.Camera`.
 Grabbing a frame is reading a sensor, so it advances the world's clock by the

@@ -1,4 +1,4 @@
-"""A camera head carried by a robot: asynchronous motions, belief versus truth (DESIGN §5; thesis §4.5, §6.4).
+"""A camera head carried by a robot: asynchronous motions, belief versus truth (docs/architecture.md §5; thesis §4.5, §6.4).
 
 A head is a *world actor*: a command starts a motion and returns at once (V+
 forward processing); the world calls :meth:`Head.step` every physics step and

@@ -1,4 +1,4 @@
-"""A part of the cell: a set of equal cubes, in one of its 24 orientations (DESIGN §6).
+"""A part of the cell: a set of equal cubes, in one of its 24 orientations (docs/architecture.md §6).
 
 The SOMASS parts are the seven Soma-4 pieces made of 30 mm hardwood cubes
 (thesis §4.1.1, §4.3); chapter 5's toy blocks are single 40 mm cubes.  Both

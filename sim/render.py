@@ -1,4 +1,4 @@
-"""The renderer: what a camera sees of the cell (thesis §4.3, §4.5, §4.6, §8.2; DESIGN §6).
+"""The renderer: what a camera sees of the cell (thesis §4.3, §4.5, §4.6, §8.2; docs/architecture.md §6).
 
 The scene is a black cloth under a white lamp, unpainted wooden parts, and a
 black hand with white fingertips and a brightly coloured marker (§4.3, §4.5).

@@ -1,4 +1,4 @@
-"""Named, independent random streams from one seed (DESIGN §5: same seed, same run).
+"""Named, independent random streams from one seed (docs/architecture.md §5: same seed, same run).
 
 Each concern of the cell (part disturbances, part tolerances, robot errors,
 camera placement, sensor noise, …) draws from its own stream, so adding a draw

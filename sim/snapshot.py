@@ -1,4 +1,4 @@
-"""Pictures of a cell at the start of a run, for people (``somass render``; DESIGN §6).
+"""Pictures of a cell at the start of a run, for people (``somass render``; docs/architecture.md §6).
 
 What a module's camera sees (``camera``, ``left``, ``right``) after its first
 frame period, or the fixed observer's view of the whole cell (``overview``),

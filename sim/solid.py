@@ -1,4 +1,4 @@
-"""What the world shows a camera: oriented boxes with a material (DESIGN §6).
+"""What the world shows a camera: oriented boxes with a material (docs/architecture.md §6).
 
 The physics (``sim.world``) owns the truth; the renderer (``sim.render``)
 only ever sees a list of :class:`Solid` returned by ``World.solids()``.  That

@@ -1,4 +1,4 @@
-"""What holds a part up, and what happens when nothing does (DESIGN §6).
+"""What holds a part up, and what happens when nothing does (docs/architecture.md §6).
 
 A released part drops straight down until one of its cubes meets a surface:
 the table, the top of the regrasp table, or the top face of a cube of another

@@ -1,4 +1,4 @@
-"""The devices a behavioural module may use (DESIGN §2, §5; thesis §4.3, §6.2).
+"""The devices a behavioural module may use (docs/architecture.md §2, §5; thesis §4.3, §6.2).
 
 This file is the seam between the software and the cell.  ``sim/`` implements
 these protocols; a real cell could too.  A module learns about the world only
@@ -6,7 +6,7 @@ through them and through the parameters a plan passes it: there is no camera
 pose, no calibration and no ground truth on this side (thesis §3.3, criteria 1
 and 2).
 
-Time (DESIGN §5): motion commands *start* a motion and return at once, like
+Time (docs/architecture.md §5): motion commands *start* a motion and return at once, like
 V+ forward processing; ``moving`` and ``wait()`` tell when it ends.  Reading a
 sensor advances the cell's clock by the sensor's period and lets the physics
 catch up, so "move the hand while the camera follows it" is a plain loop.
@@ -210,7 +210,7 @@ _NO_DEVICES: Mapping[str, Any] = MappingProxyType({})
 
 @dataclass(frozen=True, init=False)
 class Cell:
-    """The named devices of a work cell and the plan's nominal locations (DESIGN §5; thesis §4.3, §5.1, §6.2).
+    """The named devices of a work cell and the plan's nominal locations (docs/architecture.md §5; thesis §4.3, §5.1, §6.2).
 
     Devices, by role and by name:
 

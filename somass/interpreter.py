@@ -1,4 +1,4 @@
-"""Executing a plan, statement by statement (DESIGN §4, §7; thesis §4.1.3, §7.2).
+"""Executing a plan, statement by statement (docs/architecture.md §4, §7; thesis §4.1.3, §7.2).
 
 An explicit walk of the AST.  Each ``CALL`` is dispatched through the module
 registry with evaluated arguments; written parameters (``out``/``inout``)

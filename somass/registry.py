@@ -69,7 +69,7 @@ class SpecError(Exception):
 
 
 class ModuleFailure(Exception):
-    """A behavioural module found one of its assumptions broken (DESIGN §7).
+    """A behavioural module found one of its assumptions broken (docs/architecture.md §7).
 
     The message always names the module: ``find-part: no part below the hand in 3 tries``.
     """

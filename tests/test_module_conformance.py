@@ -1,4 +1,4 @@
-"""Every registered module against its specification (thesis §3.5; DESIGN §7, §10).
+"""Every registered module against its specification (thesis §3.5; docs/architecture.md §7, §10).
 
 One parametrised test per property over the whole registry, so a module added
 to any family is checked without touching this file: the spec is complete,

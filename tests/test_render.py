@@ -129,7 +129,7 @@ def test_the_rig_on_the_real_cell_is_deterministic(seed):
     assert not np.array_equal(frames[0][0], other)
 
 
-# --- windows and time (DESIGN §5) ------------------------------------------------
+# --- windows and time (docs/architecture.md §5) ------------------------------------------------
 def test_a_window_is_the_same_picture_as_the_full_frame():
     quiet = replace(Sensor(), noise=0.0)
     r = renderer(sensor=quiet)

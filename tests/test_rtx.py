@@ -29,7 +29,7 @@ def heading_diff(a, b):
     return (a - b + 180.0) % 360.0 - 180.0
 
 
-# --- asynchronous motions (DESIGN §5) -------------------------------------------
+# --- asynchronous motions (docs/architecture.md §5) -------------------------------------------
 def test_a_motion_starts_and_returns_and_wait_lets_time_pass():
     w, h = rtx()
     h.rotate(9.0, 0.0)

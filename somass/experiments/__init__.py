@@ -1,1 +1,1 @@
-"""Experiments that measure behavioural modules the way the thesis did (DESIGN §9)."""
+"""Experiments that measure behavioural modules the way the thesis did (docs/architecture.md §9)."""

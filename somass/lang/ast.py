@@ -1,6 +1,6 @@
 """The plan's abstract syntax tree: frozen dataclasses, each carrying its source span.
 
-The tree is built after parsing (DESIGN §4: a transformer handed to lark gets
+The tree is built after parsing (docs/architecture.md §4: a transformer handed to lark gets
 no positions), by :mod:`somass.lang.parser`.  Statements are those of
 figure 4-5 (``CALL``) plus VAL-II's assignment, ``SET`` and structured
 ``IF/WHILE/FOR`` for hand-written plans (§4.1.3).

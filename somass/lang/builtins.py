@@ -1,4 +1,4 @@
-"""The plan language's built-in functions and constants (DESIGN §4; VAL-II / V+).
+"""The plan language's built-in functions and constants (docs/architecture.md §4; VAL-II / V+).
 
 ``RX RY RZ`` build rotations (degrees), ``TRANS(x, y, z)`` a translation (mm),
 ``SHIFT(loc, dx, dy, dz)`` moves a location in the base frame keeping its

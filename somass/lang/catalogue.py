@@ -1,4 +1,4 @@
-"""The module catalogue, printed from the registry (thesis appendix A; DESIGN §7).
+"""The module catalogue, printed from the registry (thesis appendix A; docs/architecture.md §7).
 
 Appendix A lists each behavioural module with what it does and, in A.3, the
 modules it is built from.  Here both come from the registered specifications:

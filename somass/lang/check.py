@@ -1,4 +1,4 @@
-"""``somass check``: the static pass that runs before anything moves (DESIGN §4; thesis §3.5).
+"""``somass check``: the static pass that runs before anything moves (docs/architecture.md §4; thesis §3.5).
 
 A behavioural module's specification says what it takes and what it writes
 (§3.5: "the parameters passed in and out"), so a plan can be checked against

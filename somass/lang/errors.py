@@ -1,7 +1,7 @@
 """Where things are in a plan, and the one error type the language front end raises.
 
 Every diagnostic carries its source span, so a message can point at the line
-and column (DESIGN §4, §10): ``FILE:LINE:COL: error: message``, then the
+and column (docs/architecture.md §4, §10): ``FILE:LINE:COL: error: message``, then the
 source line and a caret.
 """
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Our own small expression evaluator (DESIGN §4: never Python's ``eval``).
+"""Our own small expression evaluator (docs/architecture.md §4: never Python's ``eval``).
 
 It walks the AST: reals are floats, transformations are
 :class:`~somass.geometry.Transform` (mm, degrees), ``:`` is composition.

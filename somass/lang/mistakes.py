@@ -1,4 +1,4 @@
-"""Known mistakes: lark parser states mapped to friendly messages (DESIGN §10).
+"""Known mistakes: lark parser states mapped to friendly messages (docs/architecture.md §10).
 
 Each row is a message and example lines that make the parser fail in the
 state the message describes.  :func:`somass.lang.parser.parse` asks lark's

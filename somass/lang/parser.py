@@ -1,4 +1,4 @@
-"""Parse plan text into the AST (DESIGN §4; thesis figure 4-5).
+"""Parse plan text into the AST (docs/architecture.md §4; thesis figure 4-5).
 
 Lark with ``parser="lalr"``, the basic lexer and ``propagate_positions``.  The
 grammar (``grammar/plan.lark``, shipped as package ``somass.grammar``) reads
@@ -144,7 +144,7 @@ class _TooDeep(Exception):
 
 
 class _Builder:
-    """Turns skeletons plus a line's tokens into AST nodes.  Unknown rules fail loudly (DESIGN §4)."""
+    """Turns skeletons plus a line's tokens into AST nodes.  Unknown rules fail loudly (docs/architecture.md §4)."""
 
     def __init__(self, tokens):
         self.toks = tokens  # (type, value, line, col, end_col)

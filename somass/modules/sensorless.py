@@ -185,7 +185,7 @@ def zput(ctx, loc):
 
 
 # --- implementation -----------------------------------------------------------
-# Constants of the modules' own design (DESIGN §2: a module knows its own
+# Constants of the modules' own design (docs/architecture.md §2: a module knows its own
 # heights and speeds, never the world's state).
 
 SAFE_Z = 200.0        #: mm, the height the hand travels at between operations (sinit)

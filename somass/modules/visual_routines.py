@@ -52,7 +52,7 @@ def _camera(ctx, module: str):
     returns="the picture: uint8 H×W (grey) or H×W×3 (BGR)",
 )
 def take_picture(ctx, window=None, colour=False) -> np.ndarray:
-    """Grab a picture; grabbing advances the cell's clock by the camera's period (DESIGN §5)."""
+    """Grab a picture; grabbing advances the cell's clock by the camera's period (docs/architecture.md §5)."""
     return _camera(ctx, "take-picture").grab(window, colour=bool(colour))
 
 

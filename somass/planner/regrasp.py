@@ -1,7 +1,7 @@
 """Grasps and regrasps for a 5-DOF arm (thesis §4.1.2 stages 3–4, §4.1.3 ``zmanip``).
 
 The AdeptOne turns its hand about the vertical freely and pitches its wrist
-by ±90°, nothing else (DESIGN §5).  So a part picked from its presentation
+by ±90°, nothing else (docs/architecture.md §5).  So a part picked from its presentation
 can be put into the assembly directly only if its target orientation differs
 from the presentation by a turn about the vertical; otherwise it goes through
 the small regrasp table: "the intermediate put-down and regrasp strategy must

@@ -1,4 +1,4 @@
-"""What the run pipeline needs from the composition root: a session on a cell, opened per seed (DESIGN §2).
+"""What the run pipeline needs from the composition root: a session on a cell, opened per seed (docs/architecture.md §2).
 
 ``somass/run/`` never imports the simulator.  ``somass/cli.py`` hands it an
 :class:`OpenSession` callable (``somass.cli.open_session``) that builds the

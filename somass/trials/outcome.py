@@ -1,4 +1,4 @@
-"""What went wrong in one trial: the module, its message, and the assumption it names (DESIGN §7; §3.5).
+"""What went wrong in one trial: the module, its message, and the assumption it names (docs/architecture.md §7; §3.5).
 
 A behavioural module that finds an assumption broken fails with a message
 that names itself and the assumption (``zget: the part was not under the

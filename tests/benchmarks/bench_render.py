@@ -1,4 +1,4 @@
-"""Frames per second of the renderer with the full sensor model (issue 4; DESIGN §6).
+"""Frames per second of the renderer with the full sensor model (issue 4; docs/architecture.md §6).
 
 Renders the default cell's start scene (seven parts, the hand, the edge, the
 regrasp table: what ``World.solids()`` gives) from the RTX camera's seeded

@@ -1,4 +1,4 @@
-"""somass check's rules, one table row per rule (DESIGN §4; issue 2)."""
+"""somass check's rules, one table row per rule (docs/architecture.md §4; issue 2)."""
 import pytest
 
 from somass.lang.cellnames import load_cell_names

@@ -1,4 +1,4 @@
-"""Every row of the known-mistakes table maps its examples to its own message (DESIGN §10)."""
+"""Every row of the known-mistakes table maps its examples to its own message (docs/architecture.md §10)."""
 import pytest
 
 from somass.lang.errors import PlanError

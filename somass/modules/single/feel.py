@@ -2,7 +2,7 @@
 
 Beyond the thesis: a cube lying behind the handle can look like the top edge
 in the picture, and no silhouette tells the two apart; the hand can, because
-its z axis stops on whatever the closed fingers meet (force limited, DESIGN §5).
+its z axis stops on whatever the closed fingers meet (force limited, docs/architecture.md §5).
 """
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ def touch(ctx, top: float) -> float:
 def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> float:
     """Why: a cube lying *behind* the handle can rise above its far edge in the picture (a steep view of
     the ell); its edge then looks like the top edge, and no silhouette can tell the two apart.  The hand
-    can: its z axis stops on whatever the closed fingers meet (DESIGN §5)."""
+    can: its z axis stops on whatever the closed fingers meet (docs/architecture.md §5)."""
     hand, gripper, _, _ = rig(ctx)
     tip_length = ctx.hand_shape.tip_length
     hand.wait()

@@ -4,7 +4,7 @@
 robot motion routines ... Most of the ground modules reflect the capability
 of the physical devices" (§7.7).  These are those motions, as thin wrappers
 over the devices (``somass.devices``): each *starts* a motion and returns at
-once (V+ forward processing, DESIGN §5), except where its name says it waits.
+once (V+ forward processing, docs/architecture.md §5), except where its name says it waits.
 """
 from __future__ import annotations
 

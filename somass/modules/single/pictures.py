@@ -3,7 +3,7 @@
 A single-camera module of chapter 4 needs the manipulator, its gripper and a
 camera carried by a head it can turn; the context's accessors fail by name on
 a cell that lacks one (``MissingDevice``).  Grabbing a frame advances the
-cell's clock by the camera's period (DESIGN §5).
+cell's clock by the camera's period (docs/architecture.md §5).
 """
 from __future__ import annotations
 
