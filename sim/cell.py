@@ -3,26 +3,25 @@
 ``build(path_or_spec, seed)`` is what ``somass run`` and the tests call: it
 draws this run's truth from the seed — each part's dimensional error, its
 displacement from the nominal get location (within ``[disturbance]``, or the
-caller's override), the Adept's errors, and (through the camera engineer's
-``sim.rig``, when present) the camera placement — and returns the world, the
+caller's override), the Adept's errors, and (through ``sim.rig``) the cameras
+the cell declares and where they stand — and returns the world, the
 devices a plan's modules may use, and the nominal locations and constants a
 plan is written against.  Each concern draws from its own named stream
 (``sim.seeds``), so the same seed always gives the same cell.
 """
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from sim import seeds
 from sim.adept import AdeptArm, AdeptErrors, AdeptGripper, SweepEdge
 from sim.cellfile import CellSpec, load
 from sim.clock import SimClock
 from sim.part import Part
+from sim.rig import Rig, attach
 from sim.world import World
-from somass.devices import Cell, HandShape
+from somass.devices import Cell
 from somass.geometry import Transform
 
 
@@ -36,7 +35,7 @@ class SimCell:
     devices: Cell
     locations: dict[str, Transform]
     constants: dict[str, float]
-    rig: Any = None  #: the camera engineer's rig (head, camera, left, right, overview), or None
+    rig: Rig | None = None  #: the heads, cameras and the observer (``sim.rig``), or None without cameras
 
     @property
     def overview(self):
@@ -66,36 +65,30 @@ def build(cell: str | Path | CellSpec | None = None, seed: int = 0,
           disturbance: tuple[float, float] | None = None, cameras: bool = True) -> SimCell:
     """Build the cell *cell* (a path, a parsed spec, or None for the default) for *seed*.
 
-    *disturbance* overrides the cell file's ``[disturbance]`` ranges as
-    ``(± mm, ± degrees)``.  With ``cameras=False`` no camera rig is attached
-    (faster, for runs that need no vision).
+    The devices are those the cell file's ``[devices]`` declare: the
+    manipulator (its arm, gripper and edge), and, through ``sim.rig``, the
+    camera heads and the cameras, carried or fixed.  *disturbance* overrides
+    the cell file's ``[disturbance]`` ranges as ``(± mm, ± degrees)``.  With
+    ``cameras=False`` no camera is attached (faster, for runs that need no vision).
     """
     spec = cell if isinstance(cell, CellSpec) else load(cell)
     world = World(make_parts(spec, seed, disturbance), physics=spec.physics, hand_geometry=spec.hand,
                   edge_geometry=spec.edge, regrasp=spec.regrasp)
     a = spec.adept
-    rng = seeds.stream(seed, "adept")
+    manipulator = spec.devices.manipulator
+    rng = seeds.stream(seed, "adept" if manipulator == "adept" else f"arm/{manipulator}")
     errors = AdeptErrors.draw(rng, a.repeatability, a.accuracy)
     arm = AdeptArm(world, rng, home=Transform.xyz_rz(*a.home), speed=a.speed, errors=errors)
     gripper = AdeptGripper(world, seeds.stream(seed, "gripper"))
     edge = SweepEdge(world) if spec.edge.fitted else None
-    rig = None
-    if cameras:
-        try:
-            rig_mod = importlib.import_module("sim.rig")
-        except ModuleNotFoundError as exc:
-            if exc.name != "sim.rig":
-                raise
-        else:
-            rig = rig_mod.attach(world, spec, seed)
-    locations = {k: Transform.xyz_rz(*v) for k, v in spec.locations.items()}
+    rig = attach(world, spec, seed) if cameras else None
+    locations = spec.nominal.locations
     constants = spec.constants
+    h = spec.nominal.hand
     devices = Cell(
         clock=SimClock(world), hand=arm, gripper=gripper, edge=edge,
-        head=getattr(rig, "head", None), camera=getattr(rig, "camera", None),
-        left=getattr(rig, "left", None), right=getattr(rig, "right", None),
-        name=spec.name, locations=locations, constants=constants,
-        hand_shape=HandShape(open_width=spec.hand.open_width, finger_thickness=spec.hand.finger_thickness,
-                             finger_width=spec.hand.finger_width, tip_length=spec.hand.tip_length),
+        heads=dict(rig.heads) if rig else {}, cameras=dict(rig.cameras) if rig else {},
+        carriers=dict(rig.carriers) if rig else {}, primary=rig.primary if rig else None,
+        name=spec.name, locations=locations, constants=constants, hand_shape=h,
     )
     return SimCell(spec, seed, world, devices, locations, constants, rig)

@@ -1,44 +1,46 @@
-"""Cell files: the TOML description of a work cell (DESIGN §6; thesis §4.1.3, §4.3).
+"""The simulator's reading of a cell file: the nominal cell plus what only the cell may know (DESIGN §6; thesis §4.3).
 
-A cell file gives the *nominal* cell a plan is written against (locations,
-parts and how they lie, cube size, gap) and the *ranges* the simulator draws
-the truth from (disturbances, tolerances, robot errors, camera placement).
-The schema is documented in ``plans/cells/default.toml`` and
-``docs/cell.md``.
+The nominal part of a cell (constants, locations, parts, hand and edge size,
+which devices it has) is read once by :mod:`somass.cellfile`, the loader the
+software uses too.  This file adds only what the software must never see:
+the ranges the truth is drawn from (``[disturbance]``, ``[tolerance]``), the
+robots' error models (``[adept]``, ``[rtx]`` when the RTX manipulates), the
+physics (``[physics]``), the rest of the hand's and the edge's build
+(``[hand]``, ``[edge]``), and the optics (``sim.optics``).  Each of those
+sections is a frozen dataclass filled by the one schema reader
+(:class:`somass.cellfile.schema.Reader`), its ranges declared in
+:data:`BOUNDS`; every mistake is a :class:`CellError` naming the file, the
+line and the field::
 
-Every mistake names the file and the field, and never a traceback::
-
-    plans/cells/x.toml: field parts.b4.get: expected 4 numbers [x, y, z, yaw]
-
-The ``[camera]``, ``[lamp]`` and other camera tables are kept as they are in
-:attr:`CellSpec.raw` for the camera engineer's ``sim.rig``.
+    plans/cells/x.toml:46:1: error: field parts.b4.get: expected 4 numbers [x, y, z, yaw] (or 3, yaw 0; mm and degrees), got [260.0, 480.0]
 """
 from __future__ import annotations
 
 import math
-import re
-import tomllib
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 from sim.config import EdgeGeometry, HandGeometry, Physics, RegraspTable
+from sim.optics import Optics
+from sim.optics import parse as parse_optics
+from somass.cellfile import (CellDocument, CellFileError, DeviceDecl, NominalCell, PartDesc, document_from_mapping,
+                             nominal_cell, parse_document, read_document)
+from somass.cellfile.load import EDGE_KEYS, HAND_KEYS, NOMINAL_KEYS
+from somass.cellfile.schema import Bound, Reader
 
+#: The default cell inside the source tree.  Where the bundled cells live for an installed package is the
+#: data lookup's business (``somass/cli.py``); this is the fallback for ``build(None)`` and the tests.
 DEFAULT_CELL = Path(__file__).resolve().parents[1] / "plans" / "cells" / "default.toml"
 
+#: The one error type of cell files (the name sim callers have always caught).
+CellError = CellFileError
 
-class CellError(ValueError):
-    """A bad cell file; the message names the file and the field."""
+PartSpec = PartDesc
 
-
-@dataclass(frozen=True)
-class PartSpec:
-    """One part as the cell file lists it: its piece, nominal get location and presentation."""
-
-    name: str
-    piece: str
-    get: tuple[float, float, float, float]
-    cubes: tuple[tuple[int, int, int], ...]
+#: A tolerance must leave every drawn cube a cube: at most this share of the nominal cube (the thesis's
+#: hand-made parts are within ±0.3 mm of 30 mm, a hundredth).
+TOLERANCE_SHARE = 0.1
 
 
 @dataclass(frozen=True)
@@ -49,175 +51,169 @@ class AdeptSpec:
     home: tuple[float, float, float, float] = (0.0, 300.0, 300.0, 0.0)
 
 
+#: The RTX as the manipulator (chapters 5 and 6): the same arm model with the RTX's error magnitudes (§5.6:
+#: accuracy 2-4 mm, repeatability about 0.5 mm) and speed (the ``[camera.rtx]`` defaults).
+RTX_ARM = AdeptSpec(repeatability=0.5, accuracy=3.0, speed=150.0, home=(0.0, 300.0, 300.0, 0.0))
+
+#: The manipulator's error model is read from the table named after the robot, with these defaults.
+ARM_TABLES: Mapping[str, AdeptSpec] = {"adept": AdeptSpec(), "rtx": RTX_ARM}
+
+#: How many cameras each head model carries: the RTX one (§4.5), a stereo head two (§6.2; ``sim.stereo``).
+HEAD_CAMERAS: Mapping[str, int] = {"rtx": 1, "stereo": 2, "adept": 2}
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    xy: float = 30.0     #: ± mm in x and y of each part's displacement from its nominal get
+    yaw: float = 15.0    #: ± degrees of its turn
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    cube: float = 0.3    #: ± mm of each part's cube size
+
+
+#: The ranges of the simulator's own fields (the types come from the dataclasses' defaults).
+BOUNDS: Mapping[str, Mapping[str, Any]] = {
+    "disturbance": {"xy": Bound(0.0, 200.0), "yaw": Bound(0.0, 180.0)},
+    "tolerance": {"cube": Bound(0.0, math.inf)},
+    "adept": {"repeatability": Bound(0.0, 10.0), "accuracy": Bound(0.0, 50.0), "speed": Bound(1.0, 2000.0),
+              "home": Bound(-1000.0, 1000.0)},
+    # the step: nothing may move more than a fraction of a cube per step (0.02 s at the 300 mm/s transit
+    # is 6 mm, a fifth of a cube), and a run may cost at most ~8 times the default's 0.008 s (0.001 s)
+    "physics": {"step": Bound(0.001, 0.02), "coarse": Bound(1, 100, integer=True), "mu_table": Bound(0.0, 5.0),
+                "spin_lever": Bound(0.0, 100.0, lo_open=True), "mu_part": Bound(0.0, 5.0),
+                "mu_finger": Bound(0.0, 5.0), "gravity": Bound(1.0, 1e5), "density": Bound(1e-9, 1e-3),
+                "iterations": Bound(1, 200, integer=True), "level": Bound(1.0, 300.0)},
+    "hand": {"finger_speed": Bound(1.0, 2000.0), "finger_length": Bound(1.0, 500.0),
+             "palm": Bound(1.0, 1000.0), "marker": Bound(1.0, 1000.0)},
+    "edge": {"height": Bound(1.0, 500.0), "clearance": Bound(0.0, 100.0), "stroke": Bound(1.0, 2000.0),
+             "lifted": Bound(1.0, 1000.0)},
+}
+
+#: The top-level sections only the simulator reads.
+SIM_KEYS = frozenset({"disturbance", "tolerance", "adept", "rtx", "physics", "camera", "lamp", "overview",
+                      "stereo", "fixed"})
+
+
 @dataclass(frozen=True)
 class CellSpec:
-    """A parsed, validated cell file."""
+    """A parsed, validated cell file: the nominal cell and the simulator's own sections."""
 
-    path: str
-    name: str
-    cube: float
-    gap: float
-    drop: float
-    locations: dict[str, tuple[float, float, float, float]]
-    parts: dict[str, PartSpec]
-    regrasp: RegraspTable | None
+    nominal: NominalCell
     disturbance: tuple[float, float]     #: (± mm in x and y, ± degrees of yaw)
     tolerance: float                     #: ± mm of each part's cube size
-    adept: AdeptSpec = field(default_factory=AdeptSpec)
+    adept: AdeptSpec = field(default_factory=AdeptSpec)     #: the manipulator's error model
     physics: Physics = field(default_factory=Physics)
     hand: HandGeometry = field(default_factory=HandGeometry)
     edge: EdgeGeometry = field(default_factory=EdgeGeometry)
-    raw: dict[str, Any] = field(default_factory=dict)
+    regrasp: RegraspTable | None = None
+    optics: Optics = field(default_factory=Optics)
+    raw: Mapping[str, Any] = field(default_factory=dict)   #: the parsed TOML, for derived cells (``with_tables``)
+
+    # --- the nominal cell's values, by their old names --------------------
+    @property
+    def path(self) -> str:
+        return self.nominal.path
+
+    @property
+    def name(self) -> str:
+        return self.nominal.name
+
+    @property
+    def cube(self) -> float:
+        return self.nominal.cube
+
+    @property
+    def gap(self) -> float:
+        return self.nominal.gap
+
+    @property
+    def drop(self) -> float:
+        return self.nominal.drop
+
+    @property
+    def locations(self) -> Mapping[str, tuple[float, float, float, float]]:
+        return self.nominal.places
+
+    @property
+    def parts(self) -> Mapping[str, PartDesc]:
+        return self.nominal.parts
+
+    @property
+    def devices(self) -> DeviceDecl:
+        return self.nominal.devices
 
     @property
     def constants(self) -> dict[str, float]:
-        return {"cube": self.cube, "gap": self.gap, "drop": self.drop}
+        return self.nominal.constants
+
+    def with_parts(self, names) -> "CellSpec":
+        """This cell with only the parts *names* on the table (a test of one acquisition)."""
+        return replace(self, nominal=replace(self.nominal, parts={n: self.nominal.parts[n] for n in names}))
+
+    def with_tables(self, **tables: Mapping[str, Any]) -> "CellSpec":
+        """This cell with whole sections of the simulator's replaced (``camera={...}``), read and checked again."""
+        raw = {**self.raw, **tables}
+        for k in tables:
+            if k not in SIM_KEYS:
+                raise ValueError(f"with_tables replaces the simulator's sections only, not {k!r}")
+        sim = _sim_sections(document_from_mapping(raw, self.path), self.nominal)
+        return replace(sim, nominal=self.nominal, raw=raw)
 
 
-class _Reader:
-    def __init__(self, path: str):
-        self.path = path
-
-    def fail(self, where: str, msg: str) -> CellError:
-        return CellError(f"{self.path}: field {where}: {msg}")
-
-    def number(self, tab: dict, key: str, where: str, default: float | None = None, positive: bool = False) -> float:
-        if key not in tab:
-            if default is None:
-                raise self.fail(f"{where}{key}", "missing (a number is required)")
-            return default
-        v = tab[key]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise self.fail(f"{where}{key}", f"expected a number, got {v!r}")
-        if positive and v <= 0:
-            raise self.fail(f"{where}{key}", f"expected a positive number, got {v!r}")
-        return float(v)
-
-    def numbers(self, v: Any, n: int, where: str, what: str = "") -> tuple[float, ...]:
-        ok = (isinstance(v, list) and len(v) == n
-              and all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v))
-        if not ok:
-            raise self.fail(where, f"expected {n} numbers{(' ' + what) if what else ''}, got {v!r}")
-        return tuple(float(x) for x in v)
-
-    def table(self, doc: dict, key: str, where: str = "", required: bool = False) -> dict:
-        if key not in doc:
-            if required:
-                raise self.fail(f"{where}{key}", "missing table")
-            return {}
-        v = doc[key]
-        if not isinstance(v, dict):
-            raise self.fail(f"{where}{key}", f"expected a table, got {v!r}")
-        return v
-
-    def dataclass_table(self, cls, tab: dict, where: str, base=None):
-        """Fill a frozen dataclass's numeric fields from *tab*, naming any bad or unknown key."""
-        obj = base if base is not None else cls()
-        known = {f.name: f for f in fields(cls)}
-        kw = {}
-        for k, v in tab.items():
-            if k not in known:
-                raise self.fail(f"{where}.{k}", f"unknown key (known: {', '.join(sorted(known))})")
-            cur = getattr(obj, k)
-            if isinstance(cur, bool):
-                if not isinstance(v, bool):
-                    raise self.fail(f"{where}.{k}", f"expected true or false, got {v!r}")
-                kw[k] = v
-            elif isinstance(cur, tuple):
-                kw[k] = self.numbers(v, len(cur), f"{where}.{k}")
-            elif isinstance(cur, int):
-                if isinstance(v, bool) or not isinstance(v, int) or v <= 0:
-                    raise self.fail(f"{where}.{k}", f"expected a positive integer, got {v!r}")
-                kw[k] = v
-            else:
-                kw[k] = self.number(tab, k, f"{where}.", positive=True)
-        return replace(obj, **kw)
+def _sim_sections(doc: CellDocument, nom: NominalCell) -> CellSpec:
+    r: Reader = doc.reader()
+    d = doc.data
+    for k in d:
+        if k not in NOMINAL_KEYS and k not in SIM_KEYS:
+            raise r.fail(k, f"unknown key (known: {', '.join(sorted(NOMINAL_KEYS | SIM_KEYS))})")
+    dist = r.fill(Disturbance(), r.table(d, "disturbance"), "disturbance", BOUNDS["disturbance"])
+    tol = r.fill(Tolerance(), r.table(d, "tolerance"), "tolerance", BOUNDS["tolerance"])
+    if tol.cube > TOLERANCE_SHARE * nom.cube:
+        raise r.fail("tolerance.cube", f"±{tol.cube:g} mm is not small beside the cube ({nom.cube:g} mm): "
+                                       f"at most {TOLERANCE_SHARE:g} of it, {TOLERANCE_SHARE * nom.cube:g} mm")
+    arm_key = nom.devices.manipulator
+    for robot in ARM_TABLES:
+        if robot in d and robot != arm_key:
+            raise r.fail(robot, f"the {robot} does not manipulate in this cell (devices.manipulator is {arm_key!r})")
+    arm = r.fill(ARM_TABLES[arm_key], r.table(d, arm_key), arm_key, BOUNDS["adept"])
+    for h in nom.devices.heads:
+        n = HEAD_CAMERAS[h.robot]
+        if len(h.cameras) != n:
+            raise r.fail(f"devices.heads.{h.robot}", f"the {h.robot} carries {n} camera{'s' if n > 1 else ''} "
+                                                     f"in this cell's model, not {len(h.cameras)}")
+    physics = r.fill(Physics(), r.table(d, "physics"), "physics", BOUNDS["physics"])
+    h = nom.hand
+    hand = r.fill(HandGeometry(open_width=h.open_width, finger_thickness=h.finger_thickness,
+                               finger_width=h.finger_width, tip_length=h.tip_length),
+                  r.table(d, "hand"), "hand", BOUNDS["hand"], shared=HAND_KEYS)
+    if hand.tip_length >= hand.finger_length:
+        raise r.fail("hand.tip_length", f"{hand.tip_length:g} mm: the white tip is longer than the finger "
+                                        f"({hand.finger_length:g} mm)")
+    e = nom.edge
+    edge = r.fill(EdgeGeometry(fitted=e.fitted, length=e.length, thickness=e.thickness),
+                  r.table(d, "edge"), "edge", BOUNDS["edge"], shared=EDGE_KEYS)
+    regrasp = None if nom.regrasp is None else RegraspTable(nom.regrasp.x, nom.regrasp.y, nom.regrasp.height,
+                                                            nom.regrasp.size)
+    optics = parse_optics(doc, r)
+    for name in optics.fixed:
+        if name not in nom.devices.fixed:
+            raise r.fail(f"fixed.{name}", f"no fixed camera {name!r} in [devices].fixed "
+                                          f"({', '.join(nom.devices.fixed) or 'none'})")
+    return CellSpec(nom, (dist.xy, dist.yaw), tol.cube, arm, physics, hand, edge, regrasp, optics, d)
 
 
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")
+def spec_of(doc: CellDocument) -> CellSpec:
+    """The whole cell of a parsed document: the nominal cell and the simulator's sections, all checked."""
+    return _sim_sections(doc, nominal_cell(doc))
 
 
 def parse(text: str, path: str = "<cell>") -> CellSpec:
     """Parse and validate the text of a cell file."""
-    r = _Reader(path)
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        m = re.search(r"\(at line (\d+), column (\d+)\)", str(exc))
-        where = f"{m.group(1)}:{m.group(2)}:" if m else ""
-        msg = re.sub(r"\s*\(at line \d+, column \d+\)", "", str(exc))
-        raise CellError(f"{path}:{where} error: {msg}") from None
-    name = doc.get("name", Path(path).stem)
-    if not isinstance(name, str):
-        raise r.fail("name", f"expected a string, got {name!r}")
-    cube = r.number(doc, "cube", "", positive=True)
-    gap = r.number(doc, "gap", "", default=2.0)
-    if gap < 0:
-        raise r.fail("gap", "expected a number >= 0")
-    drop = r.number(doc, "drop", "", default=1.0)
-    locs = {}
-    for k, v in r.table(doc, "locations", required=True).items():
-        if not _NAME.match(k):
-            raise r.fail(f"locations.{k}", "not a plan variable name")
-        locs[k] = r.numbers(v, 4, f"locations.{k}", "[x, y, z, yaw]")
-    parts = {}
-    for pname, tab in r.table(doc, "parts", required=True).items():
-        where = f"parts.{pname}"
-        if not isinstance(tab, dict):
-            raise r.fail(where, "expected a table")
-        piece = tab.get("piece")
-        if not isinstance(piece, str) or not piece:
-            raise r.fail(f"{where}.piece", f"expected a piece name, got {piece!r}")
-        if "get" not in tab:
-            raise r.fail(f"{where}.get", "missing [x, y, z, yaw]")
-        get = r.numbers(tab["get"], 4, f"{where}.get", "[x, y, z, yaw]")
-        cubes_raw = tab.get("cubes")
-        if not isinstance(cubes_raw, list) or not cubes_raw:
-            raise r.fail(f"{where}.cubes", "expected a non-empty list of [i, j, k] cube cells")
-        cubes = []
-        for n, c in enumerate(cubes_raw):
-            if not (isinstance(c, list) and len(c) == 3 and all(isinstance(x, int) and not isinstance(x, bool) for x in c)):
-                raise r.fail(f"{where}.cubes[{n}]", f"expected 3 integers [i, j, k], got {c!r}")
-            cubes.append(tuple(c))
-        if len(set(cubes)) != len(cubes):
-            raise r.fail(f"{where}.cubes", "a cube is listed twice")
-        if min(c[2] for c in cubes) != 0:
-            raise r.fail(f"{where}.cubes", "the lowest cubes must have k = 0 (resting on the table)")
-        parts[pname] = PartSpec(pname, piece, get, tuple(cubes))
-        locs.setdefault(f"{pname}.get", get)
-    rg_tab = r.table(doc, "regrasp_table")
-    regrasp = None
-    if "table" in locs or rg_tab:
-        tx, ty = (locs["table"][0], locs["table"][1]) if "table" in locs else (RegraspTable.x, RegraspTable.y)
-        regrasp = RegraspTable(x=tx, y=ty)
-        regrasp = r.dataclass_table(RegraspTable, {k: v for k, v in rg_tab.items()}, "regrasp_table", regrasp)
-        if "table" in locs:
-            tz = locs["table"][2]
-            if "height" in rg_tab and tz != 0 and abs(tz - regrasp.height) > 1e-9:
-                raise r.fail("regrasp_table.height", f"{regrasp.height} disagrees with locations.table's z {tz}")
-            regrasp = replace(regrasp, x=tx, y=ty, height=tz if tz > 0 else regrasp.height)
-    dist = r.table(doc, "disturbance")
-    disturbance = (r.number(dist, "xy", "disturbance.", default=30.0), r.number(dist, "yaw", "disturbance.", default=15.0))
-    if disturbance[0] < 0 or disturbance[1] < 0:
-        raise r.fail("disturbance", "ranges must be >= 0")
-    tol = r.table(doc, "tolerance")
-    tolerance = r.number(tol, "cube", "tolerance.", default=0.3)
-    adept = r.dataclass_table(AdeptSpec, r.table(doc, "adept"), "adept")
-    physics = r.dataclass_table(Physics, r.table(doc, "physics"), "physics")
-    hand = r.dataclass_table(HandGeometry, r.table(doc, "hand"), "hand")
-    edge = r.dataclass_table(EdgeGeometry, r.table(doc, "edge"), "edge")
-    return CellSpec(path=path, name=name, cube=cube, gap=gap, drop=drop, locations=locs, parts=parts,
-                    regrasp=regrasp, disturbance=disturbance, tolerance=tolerance, adept=adept,
-                    physics=physics, hand=hand, edge=edge, raw=doc)
+    return spec_of(parse_document(text, path))
 
 
 def load(path: str | Path | None = None) -> CellSpec:
     """Read a cell file (the default cell when *path* is None)."""
-    p = Path(path) if path is not None else DEFAULT_CELL
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise CellError(f"{p}: error: no such cell file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise CellError(f"{p}: error: cannot read the cell file ({exc})") from None
-    return parse(text, str(path) if path is not None else str(p))
+    return spec_of(read_document(path if path is not None else DEFAULT_CELL))

@@ -11,7 +11,6 @@ only a cell of devices to run ``reach`` on and a scoring callback.
 """
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -49,12 +48,10 @@ class Placement:
 
 
 def with_camera(spec: CellSpec, camera: dict[str, Any]) -> CellSpec:
-    """*spec* with its ``[camera]`` table's fields replaced by *camera* (the cell's override hook)."""
-    raw = copy.deepcopy(spec.raw)
-    table = dict(raw.get("camera", {}))
+    """*spec* with its ``[camera]`` table's fields replaced by *camera* (the cell's override hook), checked again."""
+    table = dict(spec.raw.get("camera", {}))
     table.update(camera)
-    raw["camera"] = table
-    return replace(spec, raw=raw)
+    return spec.with_tables(camera=table)
 
 
 def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation: float = 15.0,
@@ -91,11 +88,11 @@ def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation
     head = math.degrees(math.atan2(v[1], v[0]))
     pit = math.degrees(math.atan2(-v[2], math.hypot(v[0], v[1])))
     if alone:
-        spec = replace(spec, parts={part: spec.parts[part]})
+        spec = spec.with_parts([part])
     spec2 = with_camera(spec, {"distance": [dist, dist], "pitch": [pit, pit], "yaw": [0.0, 0.0],
                                "heading": head, "target": [float(x) for x in aim_at], **(camera or {})})
     if raw:
-        spec2 = replace(spec2, raw={**spec2.raw, **raw})
+        spec2 = spec2.with_tables(**raw)
     sc = build(spec2, seed, disturbance=(max_xy, max_rotation))
     locs = dict(sc.devices.locations)
     locs["meeting"] = meeting

@@ -90,29 +90,29 @@ def _with(section, key, value):
 
 
 @pytest.mark.parametrize("section, key, value, field", [
-    ("camera", "focal", "wide", "[camera].focal"),
-    ("camera", "focal", [950.0, 850.0], "[camera].focal"),
-    ("camera", "pitch", [25.0], "[camera].pitch"),
-    ("camera", "size", [512.5, 512], "[camera].size"),
-    ("camera", "period", -1.0, "[camera].period"),
-    ("camera", "lens", 16, "[camera].lens"),
-    ("camera.rtx", "accuracy", [2.0, "4"], "[camera.rtx].accuracy"),
-    ("camera.rtx", "large", 1.0, "[camera.rtx].large"),
-    ("camera.sensor", "noise", True, "[camera.sensor].noise"),
-    ("lamp", "position", [0.0, 0.0, -10.0], "[lamp].position"),
-    ("lamp", "ambient", 2.0, "[lamp].ambient"),
-    ("overview", "size", [0, 10], "[overview].size"),
-    ("stereo", "verge", "far", "[stereo].verge"),
+    ("camera", "focal", "wide", "camera.focal"),
+    ("camera", "focal", [950.0, 850.0], "camera.focal"),
+    ("camera", "pitch", [25.0], "camera.pitch"),
+    ("camera", "size", [512.5, 512], "camera.size"),
+    ("camera", "period", -1.0, "camera.period"),
+    ("camera", "lens", 16, "camera.lens"),
+    ("camera.rtx", "accuracy", [2.0, "4"], "camera.rtx.accuracy"),
+    ("camera.rtx", "large", 1.0, "camera.rtx.large"),
+    ("camera.sensor", "noise", True, "camera.sensor.noise"),
+    ("lamp", "position", [0.0, 0.0, -10.0], "lamp.position"),
+    ("lamp", "ambient", 2.0, "lamp.ambient"),
+    ("overview", "size", [0, 10], "overview.size"),
+    ("stereo", "verge", "far", "stereo.verge"),
 ])
 def test_a_bad_optical_field_is_named(section, key, value, field):
     with pytest.raises(OpticsError) as e:
         parse(_with(section, key, value))
     assert e.value.field == field
-    assert str(e.value).startswith(field + ":")
+    assert f": error: field {field}: " in str(e.value)   # the one wording of every cell error
 
 
 def test_a_section_that_is_not_a_table_is_named():
-    with pytest.raises(OpticsError, match=r"^\[lamp\]: expected a table"):
+    with pytest.raises(OpticsError, match=r": error: field lamp: expected a table"):
         parse({"lamp": 3})
 
 

@@ -49,7 +49,7 @@ def test_bad_hand_named(hand, field):
 
     data = tomllib.loads(default_cell_path().read_text())
     data["hand"] = {**data.get("hand", {}), **hand}
-    with pytest.raises(CellFileError, match=f"field '{field}'"):
+    with pytest.raises(CellFileError, match=f"error: field {field}: "):
         planner_cell_from_toml(data)
 
 

@@ -1,25 +1,26 @@
-"""The plan's symbol table, seeded from a cell description (DESIGN §4, §6).
+"""The plan's symbol table, a view of the nominal cell (DESIGN §4, §6).
 
-Only the *names* and nominal values a plan is written against are read here,
-with :mod:`tomllib`: the cell's ``[locations]`` (``centre``, ``table``), each
-part's ``[parts.bN].get`` as ``bN.get``, and the constants ``cube``, ``gap``
-and ``drop``.  The simulator has its own, complete loader; this one exists so
-that ``somass check`` and the interpreter never need ``sim`` (thesis §3.3:
+The names a plan is written against come from the cell file through the one
+loader, :mod:`somass.cellfile`: the cell's ``[locations]`` (``centre``,
+``table``), each part's ``[parts.bN].get`` as ``bN.get``, and the constants
+``cube``, ``gap`` and ``drop``.  So ``somass check`` and the interpreter see
+exactly the cell the simulator builds, and never need ``sim`` (thesis §3.3:
 a module knows only the plan's symbolic locations).
 
 ``drop`` is a *symbol* (zpcalc's put-down mode, figure 4-5); ``cube`` and
-``gap`` are reals in mm.
+``gap`` are reals in mm.  A bad cell file is a :class:`CellNamesError` (a
+:class:`~somass.lang.errors.PlanError`) whose text is the loader's own
+``PATH:LINE:COL: error: field F: message``.
 """
 from __future__ import annotations
 
-import re
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
 
-from somass.lang.errors import Diagnostic, PlanError, Span
+from somass.cellfile import CellFileError, NominalCell, document_from_mapping, load_cell, nominal_cell
 from somass.geometry import Transform
+from somass.lang.errors import Diagnostic, PlanError, Span
 from somass.registry import Kind
 
 #: Constants a cell file may define, and their kinds.
@@ -57,60 +58,42 @@ class CellNames:
         return {n: s.kind for n, s in self.symbols.items()}
 
 
-def _bad(path: str, field_name: str, msg: str) -> PlanError:
-    return PlanError([Diagnostic(path, Span.at(1, 1), f"field '{field_name}': {msg}")])
+class CellNamesError(PlanError):
+    """A cell file the checker cannot use: its diagnostic is at the offending key; its text is the loader's."""
+
+    def __init__(self, error: CellFileError):
+        self.cell_error = error
+        super().__init__([Diagnostic(error.path, Span.at(max(error.line, 1), max(error.col, 1)), error.detail)])
+        self.args = (str(error),)
+
+    def __str__(self) -> str:
+        return str(self.cell_error)
 
 
-def _location(path: str, name: str, v) -> Transform:
-    if (not isinstance(v, list) or len(v) not in (3, 4)
-            or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
-        raise _bad(path, name, "a location is [x, y, z] or [x, y, z, yaw] (mm, degrees)")
-    x, y, z, *rest = (float(a) for a in v)
-    return Transform.xyz_rz(x, y, z, rest[0] if rest else 0.0)
+def names_of(cell: NominalCell) -> CellNames:
+    """The symbol table of a nominal cell: its constants, then its locations (``bN.get`` included)."""
+    syms: dict[str, Symbol] = {}
+    for cname, kind in CONSTANTS.items():
+        syms[cname] = Symbol(cname, kind, float(cell.constants[cname]))
+    for lname, loc in cell.locations.items():
+        syms[lname.lower()] = Symbol(lname.lower(), Kind.TRANSFORM, loc)
+    return CellNames(cell.path, syms)
 
 
 def names_from_toml(data: Mapping, path: str = "<cell>") -> CellNames:
-    """Build the symbol table from a parsed cell TOML, reporting a bad field by its dotted name."""
-    syms: dict[str, Symbol] = {}
-    for cname, kind in CONSTANTS.items():
-        if cname in data:
-            v = data[cname]
-            if not isinstance(v, (int, float)) or isinstance(v, bool):
-                raise _bad(path, cname, f"must be a number, not {type(v).__name__}")
-            syms[cname] = Symbol(cname, kind, float(v))
-    locs = data.get("locations", {})
-    if not isinstance(locs, dict):
-        raise _bad(path, "locations", "must be a table of name = [x, y, z, yaw]")
-    for lname, v in locs.items():
-        syms[lname.lower()] = Symbol(lname.lower(), Kind.TRANSFORM, _location(path, f"locations.{lname}", v))
-    parts = data.get("parts", {})
-    if not isinstance(parts, dict):
-        raise _bad(path, "parts", "must be a table of [parts.bN] tables")
-    for pname, part in parts.items():
-        if not isinstance(part, dict):
-            raise _bad(path, f"parts.{pname}", "must be a table")
-        if "get" not in part:
-            raise _bad(path, f"parts.{pname}.get", "is missing (the part's nominal pick-up location)")
-        n = f"{pname.lower()}.get"
-        syms[n] = Symbol(n, Kind.TRANSFORM, _location(path, f"parts.{pname}.get", part["get"]))
-    return CellNames(path, syms)
+    """The symbol table of an already parsed cell file (its errors name the field, with no line)."""
+    try:
+        return names_of(nominal_cell(document_from_mapping(data, path)))
+    except CellFileError as e:
+        raise CellNamesError(e) from None
 
 
 def load_cell_names(path: str | Path) -> CellNames:
-    """Read a cell TOML file; a missing file or bad TOML is a :class:`PlanError` naming it."""
-    p = str(path)
+    """Read a cell file with the one loader; any mistake in it is a :class:`CellNamesError` at its line."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise PlanError([Diagnostic(p, Span.at(1, 1), f"cannot read cell file: {e}")]) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        m = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
-        line, col = (int(m.group(1)), int(m.group(2))) if m else (1, 1)
-        msg = re.sub(r"\s*\(at (line \d+, column \d+|end of document)\)", "", str(e))
-        raise PlanError([Diagnostic(p, Span.at(line, col), f"bad TOML: {msg}")]) from None
-    return names_from_toml(data, p)
+        return names_of(load_cell(path))
+    except CellFileError as e:
+        raise CellNamesError(e) from None
 
 
 def default_cell_path() -> Path:

@@ -6,28 +6,26 @@ it is picked up (its *presentation*, ``[parts.bN].cubes``, in cube units in
 the frame of ``bN.get``), the nominal get heights (to know when a
 ``zjustz`` is needed), the cube size, the padding gap, the size of the
 small regrasp table (which parts are stable on it), and the jaw's opening and
-finger size (``[hand]``: how much room a finger needs at a put-down).  The file is read with
-:mod:`tomllib`; a bad field is reported by its dotted name.
+finger size (``[hand]``: how much room a finger needs at a put-down).  It is a
+view of the nominal cell (:mod:`somass.cellfile`, the one loader): a bad field
+is the loader's :class:`CellFileError`, at its line.
 """
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from somass.cellfile import (CellFileError, NominalCell, RegraspDesc, document_from_mapping, nominal_cell,
+                             read_document)
+from somass.cellfile.schema import Reader
 from somass.planner.pieces import BY_NAME, BY_PART, Cell, handedness, identify
+
+__all__ = ["CellFileError", "FINGER_CLEARANCE", "PlannerCell", "Presentation", "load_planner_cell", "planner_cell",
+           "planner_cell_from_toml"]
 
 
 #: mm left between an opened finger and a placed neighbour (the Adept's accuracy, part tolerance, drop error)
 FINGER_CLEARANCE = 3.0
-
-
-class CellFileError(Exception):
-    """A cell file the planner cannot use: ``path: error: field 'x': message``."""
-
-    def __init__(self, path: str, field: str | None, message: str):
-        self.path, self.field = path, field
-        super().__init__(f"{path}: error: " + (f"field '{field}': " if field else "") + message)
 
 
 @dataclass(frozen=True)
@@ -76,74 +74,47 @@ class PlannerCell:
         return self.open_width / 2 + self.finger_thickness - self.cube / 2 + FINGER_CLEARANCE
 
 
-def _num(path, field, v) -> float:
-    if not isinstance(v, (int, float)) or isinstance(v, bool):
-        raise CellFileError(path, field, f"must be a number, not {v!r}")
-    return float(v)
+def planner_cell(cell: NominalCell, reader: Reader | None = None) -> PlannerCell:
+    """The planner's view of a nominal cell; what the planner needs beyond it is checked here.
+
+    Every part b1 … b7 of plan56 must be listed with its piece, and its
+    presentation must be that piece (a screw not its mirror image).  A
+    mistake is a :class:`CellFileError` at the part's line (when *reader*
+    knows the file's text).
+    """
+    r = reader or Reader(cell.path)
+    pres: dict[str, Presentation] = {}
+    for part, piece in sorted(BY_PART.items()):
+        f = f"parts.{part}"
+        t = cell.parts.get(part)
+        if t is None:
+            raise r.fail(f, f"is missing (the planner needs every part's presentation; {part} is {piece.name})")
+        if t.piece != piece.name:
+            raise r.fail(f"{f}.piece", f"must be {piece.name!r} (plan56's part ids), not {t.piece!r}")
+        cells = t.cubes
+        if identify(cells) is None or (identify(cells) not in ("left", "right") and identify(cells) != piece.name):
+            raise r.fail(f"{f}.cubes", f"these cubes are not a {piece.name}")
+        h = handedness(cells)
+        if piece.name in ("left", "right") and h != handedness(BY_NAME[piece.name].cubes):
+            raise r.fail(f"{f}.cubes", f"this screw is the mirror image of {piece.name} "
+                                       f"(triple product {h:+d}; see somass/planner/pieces.py)")
+        pres[part] = Presentation(part, piece.name, cells, t.get[2])
+    table_size = cell.regrasp.size if cell.regrasp is not None else RegraspDesc().size
+    hand = cell.hand
+    return PlannerCell(cell.path, cell.name, cell.cube, cell.gap, table_size, pres, open_width=hand.open_width,
+                       finger_thickness=hand.finger_thickness, finger_width=hand.finger_width)
 
 
 def planner_cell_from_toml(data: dict, path: str = "<cell>") -> PlannerCell:
-    cube = _num(path, "cube", data.get("cube", 30.0))
-    gap = _num(path, "gap", data.get("gap", 2.0))
-    if cube <= 0 or gap < 0:
-        raise CellFileError(path, "cube" if cube <= 0 else "gap", "must be positive")
-    rt = data.get("regrasp_table", {})
-    size = rt.get("size", [50.0, 50.0]) if isinstance(rt, dict) else None
-    if not isinstance(size, list) or len(size) != 2:
-        raise CellFileError(path, "regrasp_table.size", "must be [x, y] in mm")
-    table_size = (_num(path, "regrasp_table.size", size[0]), _num(path, "regrasp_table.size", size[1]))
-    hand = data.get("hand", {})
-    if not isinstance(hand, dict):
-        raise CellFileError(path, "hand", "must be a table")
-    jaw = {}
-    for key, default in (("open_width", 60.0), ("finger_thickness", 8.0), ("finger_width", 20.0)):
-        jaw[key] = _num(path, f"hand.{key}", hand.get(key, default))
-        if jaw[key] <= 0:
-            raise CellFileError(path, f"hand.{key}", "must be positive")
-    if jaw["open_width"] <= cube:
-        raise CellFileError(path, "hand.open_width", f"must be wider than the cube ({cube:g} mm)")
-    parts = data.get("parts")
-    if not isinstance(parts, dict):
-        raise CellFileError(path, "parts", "the planner needs a [parts.bN] table for each of b1 … b7")
-    pres: dict[str, Presentation] = {}
-    for part, piece in sorted(BY_PART.items()):
-        t = parts.get(part)
-        f = f"parts.{part}"
-        if not isinstance(t, dict):
-            raise CellFileError(path, f, f"is missing (the planner needs every part's presentation; {part} is {piece.name})")
-        if t.get("piece") != piece.name:
-            raise CellFileError(path, f"{f}.piece", f"must be {piece.name!r} (plan56's part ids), not {t.get('piece')!r}")
-        cubes = t.get("cubes")
-        if (not isinstance(cubes, list) or not all(isinstance(c, list) and len(c) == 3
-                                                   and all(isinstance(v, int) and not isinstance(v, bool) for v in c)
-                                                   for c in cubes)):
-            raise CellFileError(path, f"{f}.cubes", "must be a list of [x, y, z] integer cube coordinates")
-        cells = tuple(tuple(c) for c in cubes)
-        if len(set(cells)) != len(cells) or identify(cells) is None or (
-                identify(cells) not in ("left", "right") and identify(cells) != piece.name):
-            raise CellFileError(path, f"{f}.cubes", f"these cubes are not a {piece.name}")
-        h = handedness(cells)
-        if piece.name in ("left", "right") and h != handedness(BY_NAME[piece.name].cubes):
-            raise CellFileError(path, f"{f}.cubes", f"this screw is the mirror image of {piece.name} "
-                                                    f"(triple product {h:+d}; see somass/planner/pieces.py)")
-        if min(c[2] for c in cells) != 0:
-            raise CellFileError(path, f"{f}.cubes", "the bottom layer must be at z = 0 (resting on the table)")
-        get = t.get("get")
-        if not isinstance(get, list) or len(get) not in (3, 4):
-            raise CellFileError(path, f"{f}.get", "must be [x, y, z] or [x, y, z, yaw]")
-        pres[part] = Presentation(part, piece.name, cells, _num(path, f"{f}.get", get[2]))
-    return PlannerCell(path, str(data.get("name", Path(path).stem)), cube, gap, table_size, pres, **jaw)
+    """The planner's view of an already parsed cell file (its errors name the field, with no line)."""
+    doc = document_from_mapping(data, path)
+    return planner_cell(nominal_cell(doc), doc.reader())
 
 
 def load_planner_cell(path: str | Path) -> PlannerCell:
-    p = str(path)
-    try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise CellFileError(p, None, f"cannot read the cell file: {getattr(exc, 'strerror', None) or exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise CellFileError(p, None, f"bad TOML: {exc}") from None
-    return planner_cell_from_toml(data, p)
+    """Read a cell file with the one loader and take the planner's view of it."""
+    doc = read_document(path)
+    return planner_cell(nominal_cell(doc), doc.reader())
 
 
 def default_cell_path() -> Path:

@@ -45,19 +45,22 @@ def test_cell_names_from_the_default_cell():
 
 
 BAD_CELLS = [
-    ({"gap": "two"}, "field 'gap'"),
-    ({"locations": {"centre": [1, 2]}}, "field 'locations.centre'"),
-    ({"locations": {"centre": [1, 2, "z"]}}, "field 'locations.centre'"),
-    ({"parts": {"b1": {"piece": "ell"}}}, "field 'parts.b1.get'"),
-    ({"parts": {"b1": 3}}, "field 'parts.b1'"),
-    ({"locations": [1]}, "field 'locations'"),
+    ({"gap": "two"}, "field gap: "),
+    ({"locations": {"centre": [1, 2]}}, "field locations.centre: "),
+    ({"locations": {"centre": [1, 2, "z"]}}, "field locations.centre: "),
+    ({"parts": {"b1": {"piece": "ell"}}}, "field parts.b1.get: "),
+    ({"parts": {"b1": 3}}, "field parts.b1: "),
+    ({"locations": [1]}, "field locations: "),
 ]
 
 
 @pytest.mark.parametrize("data,fragment", BAD_CELLS)
 def test_bad_cell_fields_are_named(data, fragment):
+    import tomllib
+
+    cell = {**tomllib.loads(open("plans/cells/default.toml").read()), **data}   # one mistake in a whole cell
     with pytest.raises(PlanError) as ei:
-        names_from_toml(data, "cell.toml")
+        names_from_toml(cell, "cell.toml")
     assert fragment in ei.value.first.message
 
 
