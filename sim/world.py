@@ -35,16 +35,16 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 from sim.config import EdgeGeometry, HandGeometry, Physics, RegraspTable
-from sim.contact import CONTACT_MARGIN, MAX_LEVELS, REST_SPEED, Bodies, levels_mask
+from sim.contact import Bodies, levels_mask
 from sim.event import Event
-from sim.jaw import SQUEEZE, Jaw
+from sim.jaw import Jaw
 from sim.part import Part
 from sim.pushers import Pushers
 from sim.settle import Settling
 from sim.solid import Solid
 from somass.geometry import Transform
 
-__all__ = ["CONTACT_MARGIN", "MAX_LEVELS", "REST_SPEED", "SQUEEZE", "Actor", "Event", "World", "levels_mask"]
+__all__ = ["Actor", "Event", "World", "levels_mask"]   # Event and levels_mask: where callers have always found them
 
 
 class Actor(Protocol):
