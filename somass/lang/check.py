@@ -40,11 +40,16 @@ _KIND_WORD = {Kind.REAL: "a real", Kind.TRANSFORM: "a transformation", Kind.SYMB
 ANY = None
 
 
-#: Names a did-you-mean compares against at most, whatever the size of the symbol table: those
-#: of about the same length and first letter first (a plan's own ~40 names are all within it).
+#: Names a did-you-mean compares against at most, whatever the size of the symbol table (a plan's
+#: own ~40 names are all within it).
 MAX_SUGGEST_CANDIDATES = 200
 #: How far a candidate's length may be from the misspelt name's to be looked at.
 SUGGEST_LENGTH_SLACK = 3
+#: Names up to this long are indexed by their one-letter deletions (so every name one edit away
+#: is found directly); longer names only by length.  Bounds the index to ~16 entries a name.
+SUGGEST_INDEXED_LENGTH = 16
+#: Entries the deletion index may hold in all (~40 MB), however many names a plan defines.
+SUGGEST_INDEX_ENTRIES = 500_000
 
 
 def _close(name: str, candidates) -> str:
@@ -54,16 +59,26 @@ def _close(name: str, candidates) -> str:
     return f"; did you mean '{by_lower[hit[0]]}'?" if hit else ""
 
 
+def _deletions(key: str) -> set[str]:
+    return {key[:i] + key[i + 1:] for i in range(len(key))} | {key}
+
+
 class _Env(dict):
     """The symbol table (lower-case name -> kind), indexed for did-you-mean and for the symbol list.
 
-    Names are bucketed by (first letter, length) and by length, so a
-    suggestion looks at no more than :data:`MAX_SUGGEST_CANDIDATES` names
-    however many the plan defines: checking stays linear in the plan.
+    Two indices keep a suggestion's cost bounded however many names the plan
+    defines, so checking stays linear in the plan: every name (of at most
+    :data:`SUGGEST_INDEXED_LENGTH`) under each of its one-letter deletions,
+    which finds every name one insertion, deletion, substitution or swap
+    away (the "symmetric delete" index of spelling correctors); and names by
+    (first letter, length) and by length for the rest.  At most
+    :data:`MAX_SUGGEST_CANDIDATES` are handed to :mod:`difflib`.
     """
 
     def __init__(self, items=()):
         super().__init__()
+        self._by_deletion: dict[str, list[str]] = defaultdict(list)
+        self._entries = 0
         self._by_first_len: dict[tuple[str, int], list[str]] = defaultdict(list)
         self._by_len: dict[int, list[str]] = defaultdict(list)
         self._symbols: set[str] = set()
@@ -72,6 +87,10 @@ class _Env(dict):
 
     def __setitem__(self, key: str, kind) -> None:
         if key not in self:
+            if len(key) <= SUGGEST_INDEXED_LENGTH and self._entries < SUGGEST_INDEX_ENTRIES:
+                for d in _deletions(key):
+                    self._by_deletion[d].append(key)
+                    self._entries += 1
             self._by_first_len[key[:1], len(key)].append(key)
             self._by_len[len(key)].append(key)
         (self._symbols.add if kind is Kind.SYMBOL else self._symbols.discard)(key)
@@ -86,12 +105,14 @@ class _Env(dict):
         return sorted(self._symbols)[:at_most]
 
     def candidates(self, name: str) -> list[str]:
-        """Names worth comparing with *name*: same first letter and nearby length first, then nearby length."""
+        """Names worth comparing with *name*: one edit away first, then same first letter and nearby length."""
         q = name.lower()
         out: list[str] = []
         seen: set[str] = set()
         offsets = sorted(range(-SUGGEST_LENGTH_SLACK, SUGGEST_LENGTH_SLACK + 1), key=abs)
-        for buckets in ([self._by_first_len.get((q[:1], len(q) + d), ()) for d in offsets],
+        near = [self._by_deletion.get(d, ()) for d in sorted(_deletions(q[:SUGGEST_INDEXED_LENGTH + 1]))]
+        for buckets in (near,
+                        [self._by_first_len.get((q[:1], len(q) + d), ()) for d in offsets],
                         [self._by_len.get(len(q) + d, ()) for d in offsets]):
             for bucket in buckets:
                 for c in bucket[:MAX_SUGGEST_CANDIDATES]:
