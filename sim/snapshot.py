@@ -20,20 +20,19 @@ CAMERAS = ("camera", "left", "right", "overview")
 def start_frame(cell=None, seed: int = 0, camera: str = "camera", colour: bool = True) -> np.ndarray:
     """The first frame camera *camera* grabs in the cell *cell* (a path or None for the default) with *seed*.
 
-    Raises ``sim.cellfile.CellError`` (or ``sim.optics.OpticsError`` wrapped in it)
-    for a bad cell file, ``ValueError`` for an unknown camera.
+    Raises ``sim.cellfile.CellError`` (located at the bad field) for a bad cell file, ``ValueError`` for an
+    unknown camera or one the cell lacks.
     """
     from sim.cell import build
-    from sim.cellfile import CellError
-    from sim.optics import OpticsError
 
     if camera not in CAMERAS:
         raise ValueError(f"no camera {camera!r}: the cameras are {', '.join(CAMERAS)}")
-    try:
-        c = build(cell, seed)
-    except OpticsError as exc:
-        raise CellError(f"{cell or 'the default cell'}: field {exc}") from None
-    return getattr(c.rig, camera).grab(colour=colour)
+    c = build(cell, seed)
+    grabber = getattr(c.rig, camera)
+    if grabber is None:
+        have = ', '.join(c.rig.cameras) or 'none'
+        raise ValueError(f"the cell {c.spec.name!r} has no {camera} camera (it has: {have})")
+    return grabber.grab(colour=colour)
 
 
 def write_png(path: str | Path, image: np.ndarray) -> None:

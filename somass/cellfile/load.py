@@ -84,7 +84,7 @@ class CellDocument:
 def parse_document(text: str, path: str = "<cell>") -> CellDocument:
     """Parse the text of a cell file; bad TOML, too deep a nesting or too long a number is located."""
     path = str(path)
-    depth, line, col = deepest_nesting(text)
+    depth, line, col = deepest_nesting(text, MAX_NESTING)
     if depth > MAX_NESTING:
         raise CellFileError(path, f"arrays or tables nested {depth} deep (a cell needs at most {MAX_NESTING})",
                             None, line, col)

@@ -140,8 +140,10 @@ class KeyIndex:
         return (1, 1)
 
 
-def deepest_nesting(text: str) -> tuple[int, int, int]:
+def deepest_nesting(text: str, limit: int | None = None) -> tuple[int, int, int]:
     """The deepest nesting of arrays and inline tables in *text*: (depth, line, column where it is reached).
+
+    With *limit*, the place is where the nesting first goes deeper than *limit*.
 
     Table headers are not nesting.  Linear in the text, and not recursive, so
     it can be asked before ``tomllib`` (which recurses) sees the text.
@@ -182,7 +184,8 @@ def deepest_nesting(text: str) -> tuple[int, int, int]:
             if c in "[{":
                 depth += 1
                 if depth > best[0]:
-                    best = (depth, ln, i + 1)
+                    past = limit is not None and best[0] > limit
+                    best = (depth, best[1], best[2]) if past else (depth, ln, i + 1)
             elif c in "]}":
                 depth = max(0, depth - 1)
             i += 1

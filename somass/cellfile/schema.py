@@ -107,6 +107,9 @@ class Reader:
         vals = [real(x) for x in v] if isinstance(v, list) and len(v) == n else None
         if vals is None or any(x is None for x in vals):
             shape = what or f"{n} numbers"
+            numeric = isinstance(v, list) and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+            if vals is not None and numeric:
+                raise self.fail(field, f"expected {shape}, got {show(v)}: every number must be finite")
             raise self.fail(field, f"expected {shape}, got {show(v)}")
         out = tuple(float(x) for x in vals)   # type: ignore[arg-type]
         if bound.integer and not all(x.is_integer() for x in out):
