@@ -1,15 +1,18 @@
 """One simulated run, as ``somass run`` needs it: the built cell, its recorder, its score (issue 5).
 
-``somass/execution.py`` (the plan side) never imports ``sim``; the CLI hands
-it :func:`open_session`, which builds the cell for the seed and returns a
+``somass/run/`` (the plan side) never imports ``sim``; the CLI hands it
+:func:`open_session`, which builds the cell for the seed and returns a
 :class:`Session`: the devices for the modules, and — for the user, never for
 a module — the score against the target, the world's events and the overview
 camera's frames.
+
+The video is written to the path it is given, as it is: the caller
+(``somass.run``) gives a temporary path beside the user's file and renames
+it into place when the run is over (``somass.atomic``), so a run that fails
+half-way leaves the user's old video untouched.
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -34,7 +37,6 @@ class Recorder:
     count: int = 0
     _since: float = field(default=float("inf"))
     _writer: Any = None
-    _tmp_video: str | None = None
 
     def step(self, dt: float) -> None:
         self._since += dt
@@ -51,9 +53,8 @@ class Recorder:
         if self.video_path is not None:
             if self._writer is None:
                 h, w = frame.shape[:2]
-                fd, self._tmp_video = tempfile.mkstemp(suffix=".mp4", dir=str(self.video_path.parent))
-                os.close(fd)
-                self._writer = cv2.VideoWriter(self._tmp_video, cv2.VideoWriter_fourcc(*"mp4v"), self.fps, (w, h))
+                self._writer = cv2.VideoWriter(str(self.video_path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps,
+                                               (w, h))
                 if not self._writer.isOpened():
                     raise SessionError(f"{self.video_path}: error: OpenCV cannot write MP4 video here")
             self._writer.write(frame)
@@ -63,8 +64,6 @@ class Recorder:
         if self._writer is not None:
             self._writer.release()
             self._writer = None
-            assert self._tmp_video is not None and self.video_path is not None
-            os.replace(self._tmp_video, self.video_path)
 
 
 @dataclass
@@ -130,8 +129,10 @@ def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, 
             raise SessionError("error: --fps must be positive")
         fdir = Path(frames) if frames else None
         if fdir is not None:
+            if not fdir.absolute().parent.is_dir():  # as for every output: a missing parent is refused
+                raise SessionError(f"{fdir}: error: no such directory: {fdir.absolute().parent}")
             try:
-                fdir.mkdir(parents=True, exist_ok=True)
+                fdir.mkdir(exist_ok=True)
             except OSError as exc:
                 raise SessionError(f"{fdir}: error: cannot make the frames directory ({exc})") from None
         vpath = Path(video) if video else None

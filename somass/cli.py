@@ -24,42 +24,86 @@ def cli() -> None:
 
 # Each issue adds its commands below, in its own section, and keeps them thin.
 
+
+def _data_path(kind: str, name: str | None) -> str:
+    """A plan, shape or cell named on the command line: a file, else a bundled item (``somass.data``).
+
+    A cell may be omitted (None: the default cell).  A name that is neither
+    a file nor bundled prints a did-you-mean and exits 2.
+    """
+    from somass.data import DataError, cell_or_default, resolve
+
+    try:
+        path = str(cell_or_default(name) if kind == "cell" else resolve(kind, name))
+    except DataError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    if kind == "cell":
+        _check_whole_cell(path)
+    return path
+
+
+def _check_whole_cell(path: str) -> None:
+    """Refuse a cell file whose simulator sections are wrong too, before any command uses it (exit 2).
+
+    The software reads only the nominal cell; the composition root also has
+    the simulator read its sections, so ``check`` and ``plan`` refuse what
+    ``run`` would, with the same located message.
+    """
+    from sim.cellfile import CellError, load
+
+    try:
+        load(path)
+    except CellError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+def _fail_output(exc: OSError) -> None:
+    """An output that cannot be written: its message (``PATH: error: …``), exit 2."""
+    click.echo(str(exc), err=True)
+    raise SystemExit(EXIT_BAD_INPUT)
+
 # --- language: check, modules (issue 2) -------------------------------------
 
 
 @cli.command("check")
 @click.argument("paths", nargs=-1, type=click.Path())
-@click.option("--cell", "cell", type=click.Path(), default=None,
-              help="Cell TOML whose names seed the symbol table (default: plans/cells/default.toml).")
+@click.option("--cell", "cell", default=None,
+              help="Cell file or bundled cell name whose names seed the symbol table (default: the default cell).")
 @click.option("--json", "as_json", is_flag=True, help="Print the diagnostics as JSON.")
 @click.option("-q", "--quiet", is_flag=True, help="Print only problems.")
 def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bool) -> None:
-    """Statically check plans before anything moves (all plans under plans/ when no PATH is given).
+    """Statically check plans before anything moves (the bundled plans when no PATH is given).
 
     Exit 0 when every plan is clean, 1 when problems were found, 2 on bad usage.
     """
     import json
 
-    from somass.lang.cellnames import default_cell_path, load_cell_names
+    from somass.lang.cellnames import load_cell_names
     from somass.lang.check import check_file
     from somass.lang.errors import PlanError
     from somass.lang.locate import collect_plans
-    from somass.registry import default_registry
+    from somass.registry import FamilyImportError, default_registry
 
     try:
-        names = load_cell_names(cell if cell else default_cell_path())
+        names = load_cell_names(_data_path("cell", cell))
     except PlanError as e:
         click.echo(str(e), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
     files, missing = collect_plans(paths)
     for m in missing:
-        click.echo(f"{m}: error: no such file or directory", err=True)
+        click.echo(m, err=True)
     if missing:
         raise SystemExit(EXIT_BAD_INPUT)
     if not files:
         click.echo("error: no plans to check", err=True)
         raise SystemExit(EXIT_BAD_INPUT)
-    registry = default_registry()
+    try:
+        registry = default_registry()
+    except FamilyImportError as exc:    # a module family that fails to import is named, not a traceback
+        click.echo(f"error: {exc}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
     report, problems = [], 0
     for f in files:
         diags = check_file(f, registry, names)
@@ -85,12 +129,16 @@ def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bo
 def modules_cmd(as_json: bool, as_markdown: bool) -> None:
     """Print the catalogue of behavioural modules and their specifications (thesis appendix A)."""
     from somass.lang import catalogue
-    from somass.registry import default_registry
+    from somass.registry import FamilyImportError, default_registry
 
     if as_json and as_markdown:
         click.echo("error: choose one of --json and --markdown", err=True)
         raise SystemExit(EXIT_BAD_INPUT)
-    reg = default_registry()
+    try:
+        reg = default_registry()
+    except FamilyImportError as exc:
+        click.echo(f"error: {exc}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
     if as_json:
         click.echo(catalogue.as_json(reg))
     elif as_markdown:
@@ -99,13 +147,61 @@ def modules_cmd(as_json: bool, as_markdown: bool) -> None:
         click.echo(catalogue.text(reg), nl=False)
 
 
+# --- bundled data: data, data show --------------------------------------------
+
+
+@cli.group("data", invoke_without_command=True)
+@click.option("--json", "as_json", is_flag=True, help="The list as JSON: kind, name and path of each item.")
+@click.pass_context
+def data_group(ctx: click.Context, as_json: bool) -> None:
+    """List the bundled plans, shapes and cells, with where they are installed.
+
+    Any command that takes a plan, a shape or a cell takes one of these names
+    (``chair``, ``plan56.txt``, ``reach``); a path to an existing file wins.
+    """
+    if ctx.invoked_subcommand is not None:
+        return
+    import json
+
+    from somass.data import DataError, all_items, bundled_root
+
+    try:
+        listed = all_items()
+        root = bundled_root()
+    except DataError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    if as_json:
+        click.echo(json.dumps({"root": str(root), "items": [i.as_dict() for i in listed]}, indent=2))
+        return
+    click.echo(f"bundled data: {root}")
+    width = max(len(i.name) for i in listed)
+    for i in listed:
+        click.echo(f"{i.kind:5} {i.name:{width}}  {i.path}")
+
+
+@data_group.command("show")
+@click.argument("name")
+def data_show_cmd(name: str) -> None:
+    """Print the bundled plan, shape or cell NAME (a plan first: ``chair.shape`` for the figure)."""
+    from somass.data import DataError, show
+
+    try:
+        _, text = show(name)
+    except DataError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    click.echo(text, nl=False)
+
+
 # --- planner: solve, plan, show (issue 3) -----------------------------------
 
 
-def _load_shape_or_exit(path: str):
-    """Parse a .shape file; a bad one prints FILE:LINE: error and exits 2."""
+def _load_shape_or_exit(name: str):
+    """Parse a .shape file or bundled figure; a bad one prints FILE:LINE: error and exits 2."""
     from somass.planner.shape import ShapeError, load_shape
 
+    path = _data_path("shape", name)
     try:
         return load_shape(path)
     except ShapeError as exc:
@@ -114,12 +210,13 @@ def _load_shape_or_exit(path: str):
 
 
 @cli.command("solve")
-@click.argument("shape", type=click.Path(dir_okay=False))
+@click.argument("shape")
 @click.option("--count", "count_only", is_flag=True, help="Print only the counts.")
 @click.option("--limit", type=click.IntRange(min=1), default=None, help="Stop after N unique solutions.")
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def solve_cmd(shape: str, count_only: bool, limit: int | None, as_json: bool) -> None:
-    """Find how the seven Soma-4 parts fill SHAPE (labelled and unique counts, §4.1.2)."""
+    """Find how the seven Soma-4 parts fill SHAPE, a .shape file or a bundled figure (labelled and unique
+    counts, §4.1.2)."""
     import json
 
     from somass.planner.listing import LEGEND, layers_text, solve
@@ -144,16 +241,21 @@ def solve_cmd(shape: str, count_only: bool, limit: int | None, as_json: bool) ->
 
 
 @cli.command("show")
-@click.argument("shape", type=click.Path(dir_okay=False))
+@click.argument("shape")
 @click.option("--solution", "k", type=click.IntRange(min=0), default=0,
               help="Draw unique solution K (1-based); 0 draws the bare figure.")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), required=True, help="The PNG to write.")
 def show_cmd(shape: str, k: int, output: str) -> None:
     """Draw SHAPE, or one of its covers coloured by piece, as an isometric PNG."""
+    from somass.atomic import OutputError, atomic_path, check_parent
     from somass.planner.picture import draw
     from somass.planner.solver import Cover
 
     fig = _load_shape_or_exit(shape)
+    try:
+        check_parent(output)
+    except OutputError as exc:
+        _fail_output(exc)
     sol = None
     if k:
         cover = Cover(fig)
@@ -165,7 +267,10 @@ def show_cmd(shape: str, k: int, output: str) -> None:
         sol = cover.solution(masks[k - 1])
     title = f"{fig.name}" + (f" — solution {k}" if k else "")
     try:
-        draw(fig, sol, output, title=title)
+        with atomic_path(output) as tmp:
+            draw(fig, sol, tmp, title=title)
+    except OutputError as exc:
+        _fail_output(exc)
     except OSError as exc:
         click.echo(f"{output}: error: cannot write: {exc.strerror}", err=True)
         raise SystemExit(EXIT_BAD_INPUT)
@@ -173,27 +278,33 @@ def show_cmd(shape: str, k: int, output: str) -> None:
 
 
 @cli.command("plan")
-@click.argument("shape", type=click.Path(dir_okay=False))
+@click.argument("shape")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
               help="Write the plan here (default: print it).")
 @click.option("--acquire", type=click.Choice(["zpatget", "reach"]), default="zpatget", show_default=True,
               help="How parts are acquired: SOMASS's sweeps, or the vision module reach (§4.8).")
 @click.option("--solution", "k", type=click.IntRange(min=1), default=None,
               help="Plan only unique cover K (as 'somass solve' lists them) and its symmetric images.")
-@click.option("--cell", "cell_path", type=click.Path(dir_okay=False), default=None,
-              help="The cell file with the parts' presentations (default: plans/cells/default.toml).")
+@click.option("--cell", "cell_path", default=None,
+              help="The cell file or bundled cell name with the parts' presentations (default: the default cell).")
 @click.option("--strict-clearance", is_flag=True, default=False,
               help="No finger beside a placed cube at the put-down (no finger gaps; declines the Soma cube).")
 def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_path: str | None,
              strict_clearance: bool) -> None:
     """Plan the assembly of SHAPE: cover, stable order, grasps, regrasps, padding (§4.1.2); write the plan."""
-    from somass.planner.cellfile import CellFileError, default_cell_path, load_planner_cell
+    from somass.atomic import OutputError, check_parent, write_text
+    from somass.planner.cellfile import CellFileError, load_planner_cell
     from somass.planner.emit import emit
     from somass.planner.plan import plan_figure
 
     fig = _load_shape_or_exit(shape)
+    if output is not None:
+        try:
+            check_parent(output)
+        except OutputError as exc:
+            _fail_output(exc)
     try:
-        cell = load_planner_cell(cell_path or default_cell_path())
+        cell = load_planner_cell(_data_path("cell", cell_path))
     except CellFileError as exc:
         click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
@@ -208,18 +319,10 @@ def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_p
     if output is None:
         click.echo(text, nl=False)
         return
-    import os
-    import tempfile
-
-    target = os.path.abspath(output)
-    try:  # write beside the target, then rename: never a half-written plan
-        fd, tmp = tempfile.mkstemp(prefix=".somass-plan-", dir=os.path.dirname(target) or ".")
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, target)
-    except OSError as exc:
-        click.echo(f"{output}: error: cannot write the plan: {exc.strerror}", err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
+    try:  # never a half-written plan
+        write_text(output, text)
+    except OutputError as exc:
+        _fail_output(exc)
     click.echo(f"wrote {output}: {fig.name}, {len(res.plan.steps)} parts, "
                f"{sum(len(s.route.regrasps) for s in res.plan.steps)} regrasps, "
                f"{res.plan.finger_gaps} finger gap(s) ({res.explain()})")
@@ -229,8 +332,7 @@ def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_p
 
 
 @cli.command("render")
-@click.option("--cell", "cell", type=click.Path(dir_okay=False), default=None,
-              help="The cell file (default: plans/cells/default.toml).")
+@click.option("--cell", "cell", default=None, help="The cell file or bundled cell name (default: the default cell).")
 @click.option("--seed", type=int, default=0, show_default=True, help="The run's seed (placement, errors, noise).")
 @click.option("--camera", "camera", type=click.Choice(["camera", "left", "right"]), default="camera",
               show_default=True, help="Which module camera: the RTX's, or the stereo head's left or right.")
@@ -243,20 +345,26 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
 
     from sim.cellfile import CellError
     from sim.snapshot import start_frame, write_png
+    from somass.atomic import OutputError, atomic_path, check_parent
 
     if Path(output).suffix.lower() != ".png":
         click.echo(f"{output}: error: the output must be a .png file", err=True)
         raise SystemExit(EXIT_BAD_INPUT)
-    if not Path(output).resolve().parent.is_dir():
-        click.echo(f"{output}: error: no such directory", err=True)
+    try:
+        check_parent(output)
+    except OutputError as exc:
+        _fail_output(exc)
+    cell_path = _data_path("cell", cell)
+    try:
+        image = start_frame(cell_path, seed, "overview" if overview else camera, colour=not grey)
+    except (CellError, ValueError) as exc:   # a bad cell file, or a cell without that camera
+        click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
     try:
-        image = start_frame(cell, seed, "overview" if overview else camera, colour=not grey)
-    except CellError as exc:
-        click.echo(f"error: {exc}", err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
-    try:
-        write_png(output, image)
+        with atomic_path(output) as tmp:
+            write_png(tmp, image)
+    except OutputError as exc:
+        _fail_output(exc)
     except OSError as exc:
         click.echo(f"{output}: error: {exc}", err=True)
         raise SystemExit(EXIT_FAILED)
@@ -300,12 +408,12 @@ def _disturbance_option(value: str | None) -> tuple[float, float] | None:
 
 @cli.command("run")
 @click.argument("plan")
-@click.option("--cell", "cell", type=click.Path(dir_okay=False), default=None,
-              help="The cell file (default: plans/cells/default.toml).")
+@click.option("--cell", "cell", default=None,
+              help="The cell file or bundled cell name (default: the one a bundled plan names, else the default cell).")
 @click.option("--seed", type=int, default=0, show_default=True, help="The run's seed (disturbances, errors, noise).")
-@click.option("--shape", "shape", type=click.Path(dir_okay=False), default=None,
+@click.option("--shape", "shape", default=None,
               help="Score against this figure (a .shape file, or a bundled figure's name such as chair) "
-                   "instead of the plan's somass-target header.")
+                   "instead of the plan's somass-target header (a bundled plan without one knows its figure).")
 @click.option("--json", "as_json", is_flag=True, help="Make the last line of stdout a JSON summary.")
 @click.option("--trace", "trace", type=click.Path(dir_okay=False), default=None,
               help="Write one JSONL record per module call.")
@@ -419,7 +527,7 @@ def experiment_group() -> None:
     """Measure behavioural modules the way the thesis did (seeded; side by side with its figures)."""
 
 
-def _reach_trials(cell: str | None, seed: int, max_rotation: float):
+def _reach_trials(cell: str, seed: int, max_rotation: float):
     """The trial factory of the reach accuracy test: the composition root builds each trial's cell."""
     from sim.cellfile import load
     from sim.reach_setup import trial, truth
@@ -443,8 +551,7 @@ def _reach_trials(cell: str | None, seed: int, max_rotation: float):
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the series (trial i has its own cell).")
 @click.option("--max-rotation", "max_rotation", type=click.FloatRange(min=0.0, max=45.0), default=15.0,
               show_default=True, help="Parts are turned up to ± this many degrees (the thesis's test: 15).")
-@click.option("--cell", "cell", type=click.Path(dir_okay=False), default=None,
-              help="The cell file (default: plans/cells/default.toml).")
+@click.option("--cell", "cell", default=None, help="The cell file or bundled cell name (default: the default cell).")
 @click.option("--json", "as_json", is_flag=True, help="Print the trials as JSON; the last line is the summary.")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
 def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None, as_json: bool,
@@ -452,17 +559,19 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
     """The accuracy test of reach (thesis §4.7, figure 4-14): camera 540-600 mm away, pitch 25-35°, yaw -10…20°,
     parts ±30 mm from nominal; the table and the mean and sd of the errors beside the thesis's."""
     import json
-    import os
-    from pathlib import Path
 
     from sim.cellfile import CellError
+    from somass.atomic import OutputError, check_parent, write_text
     from somass.experiments import reach_accuracy as ra
 
-    if output is not None and not Path(output).resolve().parent.is_dir():
-        click.echo(f"{output}: error: no such directory", err=True)
-        raise SystemExit(EXIT_BAD_INPUT)
+    if output is not None:
+        try:
+            check_parent(output)
+        except OutputError as exc:
+            _fail_output(exc)
+    cell_path = _data_path("cell", cell)
     try:
-        make = _reach_trials(cell, seed, max_rotation)
+        make = _reach_trials(cell_path, seed, max_rotation)
     except CellError as exc:
         msg = str(exc)
         click.echo(msg if "error:" in msg else f"error: {msg}", err=True)
@@ -474,12 +583,10 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
 
     report = ra.run(n, make, seed=seed, max_rotation=max_rotation, progress=progress)
     if output is not None:
-        tmp = Path(output).with_suffix(Path(output).suffix + ".part")
         try:
-            tmp.write_text(ra.csv_text(report), encoding="utf-8")
-            os.replace(tmp, output)
-        except OSError as exc:
-            click.echo(f"{output}: error: cannot write: {exc.strerror}", err=True)
+            write_text(output, ra.csv_text(report))
+        except OutputError as exc:
+            click.echo(str(exc), err=True)
             raise SystemExit(EXIT_FAILED)
     if as_json:
         for row in ra.rows(report):
@@ -581,7 +688,7 @@ def trials_run_cmd(plan: str, cell: str | None, shape: str | None, seeds: range,
     try:
         spec = TrialSpec.make(plan, cell=cell, shape=shape, disturbance=disturbance, faults=faults, yaw=yaw)
         store = ResultsDB(db)
-    except (SpecError, DatabaseError) as exc:
+    except (ValueError, SpecError, DatabaseError) as exc:   # the run's RunError is a ValueError
         click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
     where = os.path.abspath(db)

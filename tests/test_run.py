@@ -142,8 +142,7 @@ def test_every_figure_the_planner_plans_is_built(shape, tmp_path):
     """somass plan, then somass run: the figure is verified (one seed each here; the benchmark runs many)."""
     out = tmp_path / f"{shape}.txt"
     r = CliRunner().invoke(cli, ["plan", str(ROOT / "plans" / "shapes" / f"{shape}.shape"), "-o", str(out)])
-    if r.exit_code != 0:
-        pytest.skip(f"the planner declines {shape}: {r.output.strip().splitlines()[-1:]}")
+    assert r.exit_code == 0, f"the planner declines {shape}: {r.output.strip().splitlines()[-1:]}"
     r, js = _run(str(out), "--seed", "0", "--json")
     assert r.exit_code == 0 and js["verified"], (shape, js.get("reasons"), js.get("error"))
 

@@ -123,7 +123,7 @@ def lookup(kind: str, name: str) -> Path | None:
 def resolve(kind: str, name: str | Path) -> Path:
     """What *name* means where a command takes a *kind*: an existing file, else a bundled item.
 
-    Raises :class:`DataError` (``NAME: error: no such shape …; did you mean …``)
+    Raises :class:`DataError` (``NAME: error: no such shape file …; did you mean …``)
     when it is neither.
     """
     name = str(name)
@@ -139,12 +139,12 @@ def resolve(kind: str, name: str | Path) -> Path:
 
 
 def unknown_message(kind: str, name: str) -> str:
-    """``NAME: error: no such KIND (neither a file nor a bundled KIND); did you mean …?``"""
+    """``NAME: error: no such KIND file (and no bundled KIND of that name); did you mean …?``"""
     stem = _bundled_name(kind, name) or PurePosixPath(name).name
     close = difflib.get_close_matches(stem, list(items(kind)), n=SUGGESTIONS, cutoff=0.5)
     hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else \
         f" (bundled {kind}s: {', '.join(items(kind))}; see `somass data`)"
-    return f"{name}: error: no such {kind} (neither a file nor a bundled {kind}){hint}"
+    return f"{name}: error: no such {kind} file (and no bundled {kind} of that name){hint}"
 
 
 def default_cell() -> Path:

@@ -13,15 +13,17 @@ plan, cell, figure, seed and disturbance in, the ``somass run --seed K
 """
 from __future__ import annotations
 
+import contextlib
 import json
 from typing import Any, Protocol
 
 from somass.run.errors import RunError
-from somass.run.execute import Execution, LineRecord, execute
+from somass.atomic import OutputError, atomic_open, atomic_path
+from somass.run.execute import LineRecord, execute
 from somass.run.prepare import PreparedRun, prepare
 from somass.run.report import RunReport
 from somass.run.score import report
-from somass.run.session import OpenSession
+from somass.run.session import OpenSession, Session
 
 
 class Progress(Protocol):
@@ -44,40 +46,42 @@ def run_prepared(prepared: PreparedRun, open_session: OpenSession, progress: Pro
     (atomically: :mod:`somass.atomic`).  *faults*, when given, is passed to
     *open_session* as ``faults=`` untouched.
     """
-    from somass.atomic import OutputError, atomic_open
+    try:
+        with contextlib.ExitStack() as outputs:
+            video = None
+            if prepared.video_path is not None:
+                video = str(outputs.enter_context(atomic_path(prepared.video_path)))
+            session = _open(prepared, open_session, video, faults)
+            sink = None
+            if prepared.trace_path is not None:
+                fh = outputs.enter_context(atomic_open(prepared.trace_path))
 
+                def sink(record: Any) -> None:
+                    fh.write(json.dumps(record.as_dict(), sort_keys=True) + "\n")
+            if progress is not None:
+                progress.started(prepared)
+            try:
+                ex = execute(prepared.program, session.devices, prepared.source_lines,
+                             on_line=progress.line if progress is not None else None, on_trace=sink,
+                             keep_trace=False)
+            finally:
+                session.close()
+    except OutputError as exc:
+        raise RunError(str(exc)) from None
+    return report(prepared, ex, session)
+
+
+def _open(prepared: PreparedRun, open_session: OpenSession, video: str | None, faults: Any) -> Session:
     extra: dict[str, Any] = {}
     if prepared.disturbance is not None:
         extra["disturbance"] = prepared.disturbance
     if faults is not None:
         extra["faults"] = faults
     try:
-        session = open_session(str(prepared.cell_path), prepared.seed, prepared.header, prepared.shape_cells,
-                               prepared.frames_dir, prepared.video_path, prepared.fps, **extra)
+        return open_session(str(prepared.cell_path), prepared.seed, prepared.header, prepared.shape_cells,
+                            prepared.frames_dir, video, prepared.fps, **extra)
     except ValueError as exc:
         raise RunError(str(exc)) from None
-    if progress is not None:
-        progress.started(prepared)
-    on_line = progress.line if progress is not None else None
-    try:
-        if prepared.trace_path is not None:
-            try:
-                with atomic_open(prepared.trace_path) as fh:
-                    def sink(record: Any) -> None:
-                        fh.write(json.dumps(record.as_dict(), sort_keys=True) + "\n")
-                    ex = _execute(prepared, session, on_line, sink)
-            except OutputError as exc:
-                raise RunError(str(exc)) from None
-        else:
-            ex = _execute(prepared, session, on_line, None)
-    finally:
-        session.close()
-    return report(prepared, ex, session)
-
-
-def _execute(prepared: PreparedRun, session: Any, on_line, sink) -> Execution:
-    return execute(prepared.program, session.devices, prepared.source_lines, on_line=on_line, on_trace=sink,
-                   keep_trace=False)
 
 
 def run_trial(plan: str, open_session: OpenSession, *, cell: str | None = None, shape: str | None = None,

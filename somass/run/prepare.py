@@ -104,7 +104,7 @@ def prepare(plan: str, *, cell: str | None = None, seed: int = 0, shape: str | N
     plan's index entry.  *disturbance* ``(± mm, ± degrees)`` overrides the
     cell's ``[disturbance]`` ranges.
     """
-    from somass.atomic import OutputError, check_parent
+    from somass.atomic import OutputError, check_directory, check_parent
     from somass.data import DataError, cell_or_default, plan_entry
     from somass.lang.vplus import read_yaws, yaw_reading
 
@@ -122,11 +122,17 @@ def prepare(plan: str, *, cell: str | None = None, seed: int = 0, shape: str | N
     elif header is None and entry.shape is not None:
         shape_cells = _shape_cells(entry.shape)
     trace_path = None
-    if trace:
-        try:
+    try:
+        if trace:
             trace_path = check_parent(trace)
-        except OutputError as exc:
-            raise RunError(str(exc)) from None
+        if frames:
+            check_directory(frames)
+        if video:
+            if Path(video).suffix.lower() != ".mp4":
+                raise RunError(f"{video}: error: the video must be an .mp4 file")
+            check_parent(video)
+    except OutputError as exc:
+        raise RunError(str(exc)) from None
     try:
         reading = yaw_reading(yaw, header is not None)
     except ValueError as exc:

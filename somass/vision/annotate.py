@@ -8,8 +8,6 @@ naming the file, for the command line to print.
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import cv2
@@ -68,17 +66,12 @@ def write_image(path: str, image: np.ndarray) -> None:
     ok, buf = cv2.imencode(p.suffix.lower(), image)
     if not ok:
         raise ImageFileError(f"{path}: error: OpenCV cannot encode {p.suffix} images")
-    fd, tmp = tempfile.mkstemp(prefix=".somass-", suffix=p.suffix, dir=str(p.resolve().parent))
+    from somass.atomic import OutputError, write_bytes
+
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(buf.tobytes())
-        os.replace(tmp, p)
-    except OSError as exc:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise ImageFileError(f"{path}: error: cannot write: {exc.strerror}") from None
+        write_bytes(p, buf.tobytes())
+    except OutputError as exc:
+        raise ImageFileError(str(exc)) from None
 
 
 def draw(image: np.ndarray, scene: Scene) -> np.ndarray:
