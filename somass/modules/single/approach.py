@@ -47,44 +47,13 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     servo = Servo(view.tips)
     top = float(hand.here().position[2]) - 2 * H           # head-follow-hand-to left the hand 2h above the top
     settle_tips(ctx, servo)
-    # down half the height: the image of a known vertical move (§4.4.1, hand-move-down-half)
-    m0 = servo.tips.mid
-    ctx.call("hand-move-track", (0.0, 0.0, -H), servo)
-    down = servo.tips.mid - m0
-    span = gripper.width + shape.finger_thickness
-    # T₁: the descent's image gives the elevation only roughly (cos is flat near 0°); the servo refines it
-    view_el = sv.elevation(servo.tips.vector, span, down, H)
-    rough = sv.Elevation(view_el.scale, max(view_el.sin, MIN_ROUGH_SIN), view_el.cos)
-    yaw = hand.here().yaw
-    servo.T = sv.first_estimate(servo.tips.vector, span, rough, yaw)
-    # choose the edge again through T: the ±40° extension (figure 4-15)
-    edge, chose = view.edge, "fingertips"
-    if view.other is not None:
-        ay = sv.hand_axes(yaw)[1]
-        ta = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.edge.vector)))
-        tb = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.other.vector)))
-        if tb < ta:
-            edge, chose = view.other, "map"
+    down, yaw = _first_map(ctx, servo, gripper)
+    edge, chose = _choose_edge(view, servo, yaw)
     a = edge.midpoint - down                       # the approach point: h above the edge's midpoint
     servo.first_moves = ctx.call("hand-move-above", a, servo)
-    # the refined T tells the elevation well: the foreshortening of the hand's x against its y (§4.4.3, §4.7)
-    ax0, ay0 = sv.hand_axes(yaw)
-    sin_el = min(1.0, float(np.linalg.norm(servo.T @ ax0)) / max(float(np.linalg.norm(servo.T @ ay0)), TINY))
-    elevation = math.degrees(math.asin(sin_el))
-    if elevation < MIN_ELEVATION:
-        raise ModuleFailure("hand-approach", f"the camera is near the horizontal (about {elevation:.0f}° down): "
-                                             "the approach plane is seen edge-on (§4.7)")
+    elevation = _elevation(servo, yaw)
     ctx.call("hand-rotate-to-parallel", edge, servo)
-    # down close to the near point, then servo to it
-    m1 = servo.tips.mid
-    ctx.call("hand-move-track", (0.0, 0.0, -(H - NEAR)), servo)
-    down2 = servo.tips.mid - m1
-    # The edge's midpoint again, now that T is known: half a cube along the edge from the top corner (the
-    # outline's most reliable point), rather than halfway to a far corner that noise or a neighbour can move.
-    along = sv.plane_direction(servo.T, edge.vector)
-    mid_px = np.asarray(edge.start, float) + servo.T @ (0.5 * ctx.cube * along)
-    b = mid_px - down2 * (NEAR / (H - NEAR))
-    ctx.call("hand-move-above", b, servo)
+    _to_near_point(ctx, servo, edge)
     # The servo put the centre of the fingertips' *visible* faces over the edge's midpoint; the tool
     # point is behind it, as seen from the camera (the hand's own geometry).  The grasped cube's
     # centre is then half a cube inward from the edge: the side the camera is on.
@@ -97,19 +66,89 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     # feel for the top: was the camera's edge the grasped cube's? (a cube behind it can hide it)
     stepped = ctx.call("hand-move-down-close", top, inward)
     if stepped > 0:
-        # The closed fingers' leading side met the top face's far edge within the last step.  The edge the
-        # camera took was another cube's, so its middle does not say where the face is sideways either:
-        # feel across the face for its sides.
-        probe = np.asarray(hand.here().position[:2])
-        edge_mid = probe + (shape.finger_width / 2.0 - PROBE_STEP / 2.0) * inward
-        ctx.call("hand-move", *(float(v) for v in (FEEL_IN * inward)), 0.0)
-        hand.wait()
-        side = feel_across(ctx, top, ay)
-        if side is not None:
-            edge_mid = edge_mid + side * ay
-        back = edge_mid - np.asarray(hand.here().position[:2])
-        ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
-        hand.wait()
+        edge_mid = _feel_for_the_face(ctx, top, inward, ay)
     cx, cy = edge_mid + 0.5 * ctx.cube * inward
     return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
                        servo.rotations, servo.recoveries, elevation, chose)
+
+
+def _first_map(ctx, servo: Servo, gripper) -> tuple[np.ndarray, float]:
+    """Down h, watching: T₁ from the fingertip vector and the descent's image (§4.4.1, hand-move-down-half).
+
+    Returns the image of the descent (pixels) and the hand's yaw.  The descent gives the elevation only
+    roughly (cos is flat near 0°); the servo refines it.
+    """
+    m0 = servo.tips.mid
+    ctx.call("hand-move-track", (0.0, 0.0, -H), servo)
+    down = servo.tips.mid - m0
+    span = gripper.width + ctx.hand_shape.finger_thickness   # the fingertip centres' distance, mm
+    view_el = sv.elevation(servo.tips.vector, span, down, H)
+    rough = sv.Elevation(view_el.scale, max(view_el.sin, MIN_ROUGH_SIN), view_el.cos)
+    yaw = ctx.hand().here().yaw
+    servo.T = sv.first_estimate(servo.tips.vector, span, rough, yaw)
+    return down, yaw
+
+
+def _choose_edge(view: PartView, servo: Servo, yaw: float):
+    """The top edge to approach, chosen again through T: the ±40° extension (figure 4-15).
+
+    Returns the edge and which rule chose it ("fingertips": find-part's, "map": the other one).
+    """
+    edge, chose = view.edge, "fingertips"
+    if view.other is not None:
+        ay = sv.hand_axes(yaw)[1]
+        ta = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.edge.vector)))
+        tb = abs(sv.line_angle(ay, sv.plane_direction(servo.T, view.other.vector)))
+        if tb < ta:
+            edge, chose = view.other, "map"
+    return edge, chose
+
+
+def _elevation(servo: Servo, yaw: float) -> float:
+    """The camera's elevation (degrees) from the refined T: the foreshortening of the hand's x against its y.
+
+    Fails when the camera is so low that the approach plane is seen edge-on (§4.4.3, §4.7).
+    """
+    ax0, ay0 = sv.hand_axes(yaw)
+    sin_el = min(1.0, float(np.linalg.norm(servo.T @ ax0)) / max(float(np.linalg.norm(servo.T @ ay0)), TINY))
+    elevation = math.degrees(math.asin(sin_el))
+    if elevation < MIN_ELEVATION:
+        raise ModuleFailure("hand-approach", f"the camera is near the horizontal (about {elevation:.0f}° down): "
+                                             "the approach plane is seen edge-on (§4.7)")
+    return elevation
+
+
+def _to_near_point(ctx, servo: Servo, edge) -> None:
+    """Down close to the near point, then servo to it (§7.3).
+
+    The edge's midpoint again, now that T is known: half a cube along the edge from the top corner (the
+    outline's most reliable point), rather than halfway to a far corner that noise or a neighbour can move.
+    """
+    m1 = servo.tips.mid
+    ctx.call("hand-move-track", (0.0, 0.0, -(H - NEAR)), servo)
+    down2 = servo.tips.mid - m1
+    along = sv.plane_direction(servo.T, edge.vector)
+    mid_px = np.asarray(edge.start, float) + servo.T @ (0.5 * ctx.cube * along)
+    b = mid_px - down2 * (NEAR / (H - NEAR))
+    ctx.call("hand-move-above", b, servo)
+
+
+def _feel_for_the_face(ctx, top: float, inward: np.ndarray, ay: np.ndarray) -> np.ndarray:
+    """Where the top face's edge really is, felt for when the camera's edge was another cube's (figure 4-15).
+
+    The closed fingers' leading side met the top face's far edge within the last step.  The edge the
+    camera took was another cube's, so its middle does not say where the face is sideways either: feel
+    across the face for its sides.  Returns the edge's middle (mm, base frame), the hand above it.
+    """
+    hand = ctx.hand()
+    probe = np.asarray(hand.here().position[:2])
+    edge_mid = probe + (ctx.hand_shape.finger_width / 2.0 - PROBE_STEP / 2.0) * inward
+    ctx.call("hand-move", *(float(v) for v in (FEEL_IN * inward)), 0.0)
+    hand.wait()
+    side = feel_across(ctx, top, ay)
+    if side is not None:
+        edge_mid = edge_mid + side * ay
+    back = edge_mid - np.asarray(hand.here().position[:2])
+    ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
+    hand.wait()
+    return edge_mid
