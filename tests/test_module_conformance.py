@@ -10,6 +10,7 @@ import ast
 import inspect
 import textwrap
 import types
+from pathlib import Path
 
 import pytest
 
@@ -99,7 +100,17 @@ def test_uses_resolve_and_are_what_the_source_calls(name):
     assert len(set(spec.uses)) == len(spec.uses)
 
 
-def test_the_registry_holds_every_family():
-    families = {s.family for s in REGISTRY}
-    assert {"somass", "single", "vision"} <= families
-    assert len(REGISTRY) == 38
+def test_the_registry_holds_every_module_declared_under_somass_modules():
+    """Read from the source, independently of discovery: every ``@behaviour("name", …)`` under somass/modules."""
+    import somass.modules
+
+    declared = set()
+    for path in Path(somass.modules.__file__).parent.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.FunctionDef):
+                for d in node.decorator_list:
+                    if isinstance(d, ast.Call) and getattr(d.func, "id", None) == "behaviour":
+                        declared.add(d.args[0].value)
+    assert declared == set(NAMES)
+    assert {"somass", "single", "vision"} <= {s.family for s in REGISTRY}
+    assert {"reach", "zget", "find-part", "get-blocks"} <= declared
