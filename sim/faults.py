@@ -150,15 +150,27 @@ def _relight(renderer: Any, factor: float) -> None:
     renderer._bg_key = None
 
 
+def _grabbers(rig: Any) -> list[Any]:
+    """Every camera of the rig, the observer's too (by name where the rig keeps them by name)."""
+    named = getattr(rig, "cameras", None)
+    if isinstance(named, dict):
+        grabbers = list(named.values())
+    else:
+        grabbers = [getattr(rig, n, None) for n in ("camera", "left", "right")]
+    grabbers.append(getattr(rig, "overview", None))
+    seen: list[Any] = []
+    for g in grabbers:
+        if g is not None and all(g is not s for s in seen):
+            seen.append(g)
+    return seen
+
+
 def _scale_lamp(simcell: Any, factor: float) -> None:
     """Every camera of the rig sees the same lamp: wrap each grabber's renderer factory."""
     rig = simcell.rig
     if rig is None:
         raise FaultError("--fault lighting: error: this cell has no cameras to light")
-    for name in ("camera", "left", "right", "overview"):
-        grabber = getattr(rig, name, None)
-        if grabber is None:
-            continue
+    for grabber in _grabbers(rig):
         if grabber._renderer is not None:
             _relight(grabber._renderer, factor)
             continue

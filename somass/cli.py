@@ -177,7 +177,10 @@ def data_group(ctx: click.Context, as_json: bool) -> None:
     click.echo(f"bundled data: {root}")
     width = max(len(i.name) for i in listed)
     for i in listed:
-        click.echo(f"{i.kind:5} {i.name:{width}}  {i.path}")
+        what = ""
+        if i.entry is not None and (i.entry.shape or i.entry.cell):
+            what = f"  (builds {i.entry.shape or '?'} on the {i.entry.cell or 'default'} cell)"
+        click.echo(f"{i.kind:5} {i.name:{width}}  {i.path}{what}")
 
 
 @data_group.command("show")
@@ -406,6 +409,15 @@ def _disturbance_option(value: str | None) -> tuple[float, float] | None:
         raise click.BadParameter(f"{value!r}: {str(exc).split('error: ', 1)[-1]}") from None
 
 
+def _faults_option(ctx, param, value):
+    from sim.faults import FaultError, parse
+
+    try:
+        return tuple(parse(v).text for v in value)
+    except FaultError as exc:
+        raise click.BadParameter(str(exc).split("error: ", 1)[-1]) from None
+
+
 @cli.command("run")
 @click.argument("plan")
 @click.option("--cell", "cell", default=None,
@@ -428,9 +440,13 @@ def _disturbance_option(value: str | None) -> tuple[float, float] | None:
 @click.option("--disturbance", "disturbance", callback=lambda c, p, v: _disturbance_option(v), default=None,
               metavar="XY,YAW", help="Disturb every part by up to ± XY mm and ± YAW degrees (e.g. 30,40), "
                                      "overriding the cell's [disturbance].")
+@click.option("--fault", "faults", multiple=True, callback=_faults_option, metavar="SPEC",
+              help="Inject a fault (repeatable; as somass trials --fault).")
+@click.option("--report", "report", type=click.Path(dir_okay=False), default=None,
+              help="Write a self-contained HTML report: verdict, parts, module-call timeline, keyframes.")
 def run_cmd(plan: str, cell: str | None, seed: int, shape: str | None, as_json: bool, trace: str | None,
             frames: str | None, video: str | None, fps: float, yaw: str,
-            disturbance: tuple[float, float] | None) -> None:
+            disturbance: tuple[float, float] | None, faults: tuple[str, ...] = (), report: str | None = None) -> None:
     """Check a plan, build the cell from the seed, run the plan and score the assembly (thesis §4.1.3, §7.2).
 
     Exit 0 for a verified assembly (or a plan without a target that ran
@@ -441,13 +457,20 @@ def run_cmd(plan: str, cell: str | None, seed: int, shape: str | None, as_json: 
     from somass.run.text import result_lines
 
     progress = BoundedLines(click.echo)
+    opener, html = open_session, _RunReport.make(report, progress, trace) if report else None
+    if html is not None:
+        opener, progress, trace = html.open_session, html, html.trace
     try:
         prepared = prepare(plan, cell=cell, seed=seed, shape=shape, trace=trace, frames=frames, video=video,
                            fps=fps, yaw=yaw, disturbance=disturbance)
-        rep = run_prepared(prepared, open_session, progress)
+        rep = run_prepared(prepared, opener, progress, faults=faults or None)
     except RunError as exc:
+        if html is not None:
+            html.cleanup()
         click.echo(str(exc), err=True)
         raise SystemExit(EXIT_BAD_INPUT)
+    if html is not None:
+        html.write(rep.to_json())
     for row in progress.finish() + result_lines(rep):
         click.echo(row)
     if as_json:
@@ -607,6 +630,85 @@ def trial_run(spec: dict, seed: int) -> dict:
     return run_one(spec, seed, open_session)
 
 
+class _RunReport:
+    """``somass run --report``: a keyframe at each plan line and the trace, written as one HTML page at the end.
+
+    It wraps the run's session opener (to attach the observers of
+    :mod:`sim.keyframes`, which do not disturb the run) and its progress
+    callback (to take the pictures at each line); the trace goes to the
+    user's ``--trace`` file, or a temporary one.
+    """
+
+    def __init__(self, path: str, inner, trace: str | None):
+        import tempfile
+
+        self.path, self.inner, self.log = path, inner, None
+        self._tmp = None if trace else tempfile.mkdtemp(prefix="somass-report-")
+        self.trace = trace or f"{self._tmp}/trace.jsonl"
+
+    @staticmethod
+    def make(path: str, inner, trace: str | None) -> "_RunReport":
+        from somass.atomic import OutputError, check_parent
+
+        try:
+            check_parent(path)
+        except OutputError as exc:
+            click.echo(str(exc), err=True)
+            raise SystemExit(EXIT_BAD_INPUT)
+        return _RunReport(path, inner, trace)
+
+    def open_session(self, *args, **kwargs):
+        from sim.keyframes import Keyframes
+        from somass.trials.run_report import KeyframeLog
+
+        session = open_session(*args, **kwargs)
+        self.log = KeyframeLog(Keyframes(session.cell).take)
+        return session
+
+    def started(self, prepared) -> None:
+        self.inner.started(prepared)
+        self.log.capture(None, None, "start")
+
+    def line(self, record) -> None:
+        self.inner.line(record)
+        self.log.capture(record.line, record.sim_time_s, record.text)
+
+    def finish(self) -> list[str]:
+        return self.inner.finish()
+
+    def write(self, rep: dict) -> None:
+        import json
+        import shlex
+
+        from somass.atomic import OutputError
+        from somass.trials.run_report import write_run_report
+
+        records = []
+        try:
+            with open(self.trace, encoding="utf-8") as fh:
+                records = [json.loads(line) for line in fh if line.strip()]
+        except FileNotFoundError:
+            pass
+        if self.log is not None:   # the state the run ended in (the line callbacks come before each line)
+            self.log.capture(None, rep.get("sim_time_s"), "end of the run")
+        command = "somass " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+        try:
+            write_run_report(self.path, rep, records, self.log.frames if self.log else [], command)
+        except OutputError as exc:
+            click.echo(str(exc), err=True)
+            raise SystemExit(EXIT_BAD_INPUT)
+        finally:
+            self.cleanup()
+        click.echo(f"wrote {self.path}")
+
+    def cleanup(self) -> None:
+        """Remove the temporary trace (the user's own --trace file stays)."""
+        import shutil
+
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+
+
 class _TrialsGroup(click.Group):
     """``somass trials PLAN …`` runs trials; ``somass trials report DB`` reads them (a plan named
     ``report`` is written ``./report``)."""
@@ -634,15 +736,6 @@ def _seeds_option(ctx, param, value):
         return parse_seeds(value)
     except ValueError as exc:
         raise click.BadParameter(str(exc)) from None
-
-
-def _faults_option(ctx, param, value):
-    from sim.faults import FaultError, parse
-
-    try:
-        return tuple(parse(v).text for v in value)
-    except FaultError as exc:
-        raise click.BadParameter(str(exc).split("error: ", 1)[-1]) from None
 
 
 @trials_group.command("run")

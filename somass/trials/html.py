@@ -25,7 +25,10 @@ th { background: #eee; } td.num { text-align: right; font-variant-numeric: tabul
 .ok { background: #d8f0d8; } .bad { background: #f6d6d6; }
 code { background: #f4f4f4; padding: 0 3px; } img.plot { display: block; margin: 0.5em 0; }
 .frames { display: flex; flex-wrap: wrap; gap: 6px; } .frames figure { margin: 0; font-size: 0.8em; }
-ul.calls { font-size: 0.85em; font-family: monospace; } ul.calls ul { margin: 0; }
+ul.calls { font-size: 0.85em; font-family: monospace; } ul.calls ul.calls { margin: 0; font-size: 1em; }
+summary { cursor: pointer; } li.failed { color: #a00; }
+div.keyframe-line { display: inline-block; vertical-align: top; margin: 0 8px 8px 0; max-width: 660px; }
+div.keyframe-line h3 { font-size: 0.85em; font-weight: normal; margin: 0.2em 0; }
 """
 
 

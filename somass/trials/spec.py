@@ -22,33 +22,6 @@ class SpecError(ValueError):
     """A plan, cell or shape that cannot be found or read; the message names it."""
 
 
-def _resolve(kind: str, name: str) -> Path:
-    """What *name* means for a command that takes a *kind* (plan, cell, shape): the run's own rule."""
-    try:
-        from somass.data import DataError, resolve
-    except ImportError:  # the older layout: the run's own resolvers
-        from somass.execution import resolve_plan, resolve_shape
-
-        p = resolve_plan(name) if kind == "plan" else Path(resolve_shape(name) if kind == "shape" else name)
-        if p is None or not Path(p).is_file():
-            raise SpecError(f"{name}: error: no such {kind}") from None
-        return Path(p)
-    try:
-        return resolve(kind, name)
-    except DataError as exc:
-        raise SpecError(str(exc)) from None
-
-
-def _default_cell() -> Path:
-    try:
-        from somass.data import default_cell
-    except ImportError:
-        from somass.lang.cellnames import default_cell_path
-
-        return default_cell_path()
-    return default_cell()
-
-
 def content_hash(path: Path) -> str:
     """sha256 of the file's bytes (hex, 16 digits: enough to tell files apart, short enough to read)."""
     try:
@@ -92,13 +65,21 @@ class TrialSpec:
     def make(plan: str, cell: str | None = None, shape: str | None = None,
              disturbance: tuple[float, float] | None = None, faults: tuple[str, ...] = (),
              yaw: str = "auto") -> "TrialSpec":
-        """Resolve the names and hash the files; raises :class:`SpecError` naming a missing one."""
-        plan_path = _resolve("plan", plan)
-        cell_path = _resolve("cell", cell) if cell else _default_cell()
-        shape_hash = content_hash(_resolve("shape", shape)) if shape else None
-        dist = None if disturbance is None else (float(disturbance[0]), float(disturbance[1]))
-        return TrialSpec(plan, cell, shape, dist, tuple(faults), yaw, content_hash(plan_path),
-                         content_hash(cell_path), shape_hash, project_version())
+        """Prepare the run as ``somass run`` would (so a bad plan is refused before any trial) and hash its files.
+
+        The figure's hash is of the cells the score will use, wherever they
+        came from (``--shape``, the plan's header, the bundled plan's index).
+        Raises the run's ``RunError`` (a ValueError) naming what is wrong.
+        """
+        from somass.run import prepare
+
+        prepared = prepare(plan, cell=cell, shape=shape, yaw=yaw, disturbance=disturbance)
+        figure = prepared.shape_cells if prepared.shape_cells is not None else (prepared.header or {}).get("figure")
+        shape_hash = None if figure is None else hashlib.sha256(
+            json.dumps([list(c) for c in figure]).encode()).hexdigest()[:16]
+        dist = None if prepared.disturbance is None else tuple(float(v) for v in prepared.disturbance)
+        return TrialSpec(plan, cell, shape, dist, tuple(faults), yaw, content_hash(prepared.plan_path),
+                         content_hash(prepared.cell_path), shape_hash, project_version())
 
     @property
     def key(self) -> str:
