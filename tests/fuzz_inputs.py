@@ -261,8 +261,10 @@ def run_check(data: bytes) -> str:
     from somass.lang.check import check_bytes
 
     ds = check_bytes(data, "fuzz.txt")
-    if not ds:
-        return "clean"
+    return _located(ds) if ds else "clean"
+
+
+def _located(ds) -> str:
     for d in ds:
         if d.span.line < 1 or d.span.col < 1 or not _LOCATED.match(d.format()):
             return "unlocated"
@@ -308,19 +310,21 @@ def run_plan_stubbed(data: bytes) -> str:
     from somass.devices import Cell
     from somass.geometry import Transform
     from somass.interpreter import Interpreter, PlanFailure
-    from somass.lang.check import check_bytes
-    from somass.lang.parser import parse
+    from somass.lang.check import check_program
+    from somass.lang.errors import PlanError
+    from somass.lang.parser import parse, split_lines
     from somass.lang.source import decode_plan
     from somass.lang.vplus import read_vplus
 
-    out = run_check(data)
-    if out != "clean":
-        return out
-    reg, names = _stub_world()
-    ds = check_bytes(data, "fuzz.txt", reg, names)
+    reg, names = _stub_world()   # the real modules' specs, so the check is the real one
+    try:
+        text = decode_plan(data, "fuzz.txt")
+        program = parse(text, "fuzz.txt")
+    except PlanError as e:
+        return _located(e.diagnostics)
+    ds = check_program(program, split_lines(text), reg, names)
     if ds:
-        return "diagnostics"
-    program = parse(decode_plan(data, "fuzz.txt"), "fuzz.txt")
+        return _located(ds)
     if data[:1] in b"IiWwFfCc":  # about half the plans are read the V+ way, as plan56 is
         program = read_vplus(program)
     values = names.values()
@@ -373,4 +377,46 @@ def run_header(body: str) -> str:
         Target.from_header(data, {"centre": Transform.identity()}, 30.0)
     except TargetError:
         return "scorer-refused"
+    return "ok"
+
+
+# --- cell files (the one cell loader, somass.cellfile) ---------------------------------
+@cache
+def _sample_cells() -> tuple[str, ...]:
+    return tuple(p.read_text(encoding="utf-8") for p in sorted((ROOT / "plans" / "cells").glob("*.toml")))
+
+
+def random_cell(r: random.Random) -> str:
+    """One fuzzed cell file: the bundled cells with values, keys and lines changed."""
+    lines = r.choice(_sample_cells()).splitlines()
+    for _ in range(r.randrange(1, 6)):
+        if not lines:
+            lines = [""]
+        i = r.randrange(len(lines))
+        op = r.randrange(5)
+        if op == 0:
+            lines[i] = re.sub(r"-?\d+(\.\d+)?", lambda m: r.choice(
+                ["nan", "inf", "-inf", "1e308", "1e9", "0", "-1", "100.0", "9" * r.choice([20, 4301]), m.group()]),
+                lines[i])
+        elif op == 1:
+            del lines[i]
+        elif op == 2:
+            lines.insert(i, r.choice(["[physics]", "step = 1e9", "[tolerance]", "cube = 100.0", "x = " + "[" * 500,
+                                      "[locations]", "centre = [0, 0, 0, inf]", "= 1", "[[a]]", "k = 'v'"]))
+        elif op == 3 and lines[i]:
+            j = r.randrange(len(lines[i]))
+            lines[i] = lines[i][:j] + r.choice("[]{}=\"',.#\n-") + lines[i][j + 1:]
+        else:
+            lines.insert(i, lines[r.randrange(len(lines))])
+    return "\n".join(lines) + "\n"
+
+
+def run_cell(text: str) -> str:
+    """The cell loader on *text*: ``ok``, ``cell-error`` (located), or ``unlocated``."""
+    from somass.cellfile import CellFileError, parse_cell
+
+    try:
+        parse_cell(text, "fuzz.toml")
+    except CellFileError as e:
+        return "cell-error" if str(e).startswith("fuzz.toml:") and ": error: " in str(e) else "unlocated"
     return "ok"
