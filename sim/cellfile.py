@@ -197,6 +197,9 @@ def _sim_sections(doc: CellDocument, nom: NominalCell) -> CellSpec:
     regrasp = None if nom.regrasp is None else RegraspTable(nom.regrasp.x, nom.regrasp.y, nom.regrasp.height,
                                                             nom.regrasp.size)
     optics = parse_optics(doc, r)
+    for name in nom.devices.fixed:
+        if name not in optics.fixed:
+            raise r.fail("devices.fixed", f"the fixed camera {name!r} has no [fixed.{name}] table saying where it stands")
     for name in optics.fixed:
         if name not in nom.devices.fixed:
             raise r.fail(f"fixed.{name}", f"no fixed camera {name!r} in [devices].fixed "
