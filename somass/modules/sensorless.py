@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 
+from somass.devices import MissingDevice
 from somass.geometry import Transform
 from somass.registry import ModuleFailure, behaviour, param
 
@@ -259,7 +260,7 @@ def _travel(arm, goal: Transform, approach_dir=(0.0, 0.0, 1.0), distance: float 
 
 
 def _check_grip(ctx, name: str, what: str) -> None:
-    g = ctx.cell.gripper
+    g = ctx.gripper()
     w = g.width
     if not g.holding or abs(w - ctx.cube) > WIDTH_TOL:
         raise ModuleFailure(name, f"the part was not under the fingers at the {what} "
@@ -273,10 +274,14 @@ def _sinit(ctx):
     if edge is not None:
         edge.lift()
     _up(arm)
-    if ctx.cell.head is not None:
+    try:
+        head = ctx.head_of()   # the head carrying the cell's camera goes home too, if the cell has one
+    except MissingDevice:
+        head = None
+    if head is not None:
         try:
-            ctx.cell.head.move_to("home")
-            ctx.cell.head.wait()
+            head.move_to("home")
+            head.wait()
         except (KeyError, ValueError) as exc:
             raise ModuleFailure("sinit", f"the camera head cannot go home ({exc})") from None
     return None
@@ -384,7 +389,7 @@ def _zpatget(ctx, loc, e1, lo1, hi1, e2, lo2, hi2):
     ranges = [(float(lo1) * c, float(hi1) * c), (float(lo2) * c, float(hi2) * c)]
     es = (e1, e2)
     z = gz + SWEEP_CLEAR
-    thick = getattr(edge, "thickness", 10.0)
+    thick = edge.thickness
     for k, side, push, start_off in _sweep_program(*ranges, c):
         d, n, axis = _axes(loc, es[k])
         lo, hi = ranges[k]
