@@ -201,3 +201,10 @@ def test_data_show_prints_one_item(name, kind, first_line):
     assert item.kind == kind and r.output == text
     if first_line:
         assert r.output.startswith(first_line)
+
+
+def test_every_index_entry_names_a_bundled_plan_figure_and_cell():
+    listed = [i for i in data.all_items() if i.kind == "plan"]
+    assert [i.name for i in listed] == PLANS
+    for item in listed:
+        assert item.entry is not None and item.entry.shape in SHAPES and item.entry.cell in CELLS, item

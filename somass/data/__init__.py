@@ -56,9 +56,13 @@ class Item:
     kind: str   #: "plan", "shape" or "cell"
     name: str   #: its bundled name (the file's stem)
     path: Path  #: where it is installed
+    entry: "PlanEntry | None" = None  #: for a plan, what the index says it is for
 
     def as_dict(self) -> dict:
-        return {"kind": self.kind, "name": self.name, "path": str(self.path)}
+        out = {"kind": self.kind, "name": self.name, "path": str(self.path)}
+        if self.entry is not None:
+            out.update({"shape": self.entry.shape, "cell": self.entry.cell})
+        return out
 
 
 @dataclass(frozen=True)
@@ -96,8 +100,10 @@ def items(kind: str) -> dict[str, Path]:
 
 
 def all_items() -> list[Item]:
-    """Every bundled plan, shape and cell."""
-    return [Item(k, n, p) for k in KINDS for n, p in items(k).items()]
+    """Every bundled plan (with its index entry), shape and cell."""
+    index = _index()
+    return [Item(k, n, p, index.get(n, PlanEntry()) if k == "plan" else None)
+            for k in KINDS for n, p in items(k).items()]
 
 
 def _bundled_name(kind: str, name: str) -> str | None:

@@ -75,7 +75,7 @@ def _check(path: Path, cell_path: Path) -> tuple[ast.Program, list[str], str]:
 
 
 def _header(text: str, path: Path) -> dict | None:
-    from somass.execution import HeaderError, read_target_header
+    from somass.lang.target import HeaderError, read_target_header
 
     try:
         header, _ = read_target_header(text, str(path))
