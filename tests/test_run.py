@@ -58,6 +58,18 @@ def test_the_planners_chair_verifies():
     assert js["sim_time_s"] > 0 and js["wall_time_s"] > 0
 
 
+def _without_wall_time(record: dict) -> dict:
+    """A trace record less its wall times (the one field a seed cannot fix), nested calls included."""
+    out = {k: v for k, v in record.items() if k != "wall_time"}
+    if "calls" in out:
+        out["calls"] = [_without_wall_time(c) for c in out["calls"]]
+    return out
+
+
+def _trace(path) -> list[dict]:
+    return [_without_wall_time(json.loads(line)) for line in path.read_text().splitlines()]
+
+
 def test_same_seed_gives_the_same_trace(tmp_path):
     plan = tmp_path / "short.txt"
     plan.write_text(SHORT)
@@ -66,14 +78,14 @@ def test_same_seed_gives_the_same_trace(tmp_path):
         t = tmp_path / f"t{k}.jsonl"
         r, js = _run(str(plan), "--seed", "4", "--trace", str(t), "--json")
         assert r.exit_code == 0, r.output
-        traces.append(t.read_text())
+        traces.append(_trace(t))
     assert traces[0] == traces[1]
-    recs = [json.loads(line) for line in traces[0].splitlines()]
+    recs = traces[0]
     assert [x["module"] for x in recs] == ["sinit", "zpatget", "zget", "zput"]
     assert all("sim_time" in x and "args" in x for x in recs)
     t3 = tmp_path / "t3.jsonl"
     _run(str(plan), "--seed", "5", "--trace", str(t3))
-    assert t3.read_text() != traces[0]
+    assert _trace(t3) != traces[0]
 
 
 def test_a_module_failure_exits_1_and_names_the_line(tmp_path):

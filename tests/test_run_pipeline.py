@@ -169,3 +169,19 @@ def test_prepare_refuses_bad_input_before_anything_moves(kw, words):
     plan = kw.pop("plan")
     with pytest.raises(RunError, match=words):
         prepare(plan, **kw)
+
+
+def test_the_trace_of_chair_seed_3_is_what_it_was(tmp_path):
+    """Every module call of the golden run, argument for argument (wall times and nested sub-calls aside:
+    the golden trace predates them)."""
+    trace = tmp_path / "t.jsonl"
+    r = CliRunner().invoke(cli, ["run", "chair", "--seed", "3", "--trace", str(trace)])
+    assert r.exit_code == 0, r.output[-1500:]
+
+    def top(line: str) -> dict:
+        return {k: v for k, v in json.loads(line).items() if k not in ("wall_time", "calls")}
+
+    got = [top(line) for line in trace.read_text().splitlines()]
+    want = [top(line) for line in (GOLDEN / "chair3-trace.jsonl").read_text().splitlines()]
+    assert len(got) == len(want) == 41
+    assert got == want
