@@ -52,18 +52,47 @@ class Recorder:
             cv2.imwrite(str(self.frames_dir / f"frame_{self.count:05d}.png"), frame)
         if self.video_path is not None:
             if self._writer is None:
-                h, w = frame.shape[:2]
-                self._writer = cv2.VideoWriter(str(self.video_path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps,
-                                               (w, h))
-                if not self._writer.isOpened():
-                    raise SessionError(f"{self.video_path}: error: OpenCV cannot write MP4 video here")
+                self._writer = self._open_video(frame.shape[1], frame.shape[0])
             self._writer.write(frame)
         self.count += 1
+
+    def _open_video(self, w: int, h: int):
+        """H.264 (``avc1``, what every browser plays) where this OpenCV build can encode it, else MPEG-4
+        Part 2 (``mp4v``), saying so on stderr: a video that silently will not play in a browser is a trap."""
+        import os
+        import sys
+
+        import cv2
+
+        # a failed avc1 probe is not an error: OpenCV and FFmpeg both print one to fd 2, so hush it for the probe
+        sys.stderr.flush()
+        saved, null = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 2)
+        try:
+            writer = cv2.VideoWriter(str(self.video_path), cv2.VideoWriter_fourcc(*"avc1"), self.fps, (w, h))
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            os.close(null)
+        if writer.isOpened():
+            return writer
+        writer = cv2.VideoWriter(str(self.video_path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps, (w, h))
+        if not writer.isOpened():
+            raise SessionError(f"{self.video_path}: error: OpenCV cannot write MP4 video here")
+        print("warning: --video: this OpenCV build has no H.264 (avc1) encoder; fell back to MPEG-4 Part 2 "
+              "(mp4v), which some browsers do not play", file=sys.stderr)
+        return writer
 
     def close(self) -> None:
         if self._writer is not None:
             self._writer.release()
             self._writer = None
+        if self.frames_dir is not None and self.count:
+            import sys
+
+            size = sum(p.stat().st_size for p in self.frames_dir.glob("frame_*.png"))
+            print(f"warning: --frames wrote {self.count} PNG frames ({size / 1e6:.1f} MB) into {self.frames_dir}; "
+                  f"--video makes one small file instead; a lower --fps fewer frames", file=sys.stderr)
 
 
 @dataclass

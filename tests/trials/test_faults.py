@@ -8,6 +8,8 @@ that do nothing.  The vision faults run a short plan (``sinit``, one
 """
 from __future__ import annotations
 
+import functools
+
 import pytest
 
 from somass.cli import trial_run
@@ -26,7 +28,9 @@ def reach_plan(tmp_path_factory):
     return str(p)
 
 
+@functools.lru_cache(maxsize=None)
 def _trial(plan: str, cell: str | None, faults: tuple[str, ...]) -> dict:
+    """One trial (cached: the unfaulted runs are shared by the tests)."""
     return trial_run(TrialSpec.make(plan, cell=cell, faults=faults).as_dict(), SEED)
 
 

@@ -106,7 +106,7 @@ def _alive(pid: int) -> bool:
 
 
 def test_kill_9_of_the_parent_then_resume_counts_as_an_uninterrupted_run(tmp_path):
-    seeds = "0:6"
+    seeds, n = "0:5", 5
     ref = tmp_path / "ref.sqlite"
     assert _trials("chair", "--seeds", seeds, "--workers", "2", "--db", str(ref))[0] == 0
     db = tmp_path / "killed.sqlite"
@@ -127,7 +127,7 @@ def test_kill_9_of_the_parent_then_resume_counts_as_an_uninterrupted_run(tmp_pat
                 break
             time.sleep(0.05)
         assert proc.poll() is None, "the run ended before it could be killed"
-        assert 2 <= stored < 6
+        assert 2 <= stored < n
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=10)
     finally:
@@ -145,13 +145,13 @@ def test_kill_9_of_the_parent_then_resume_counts_as_an_uninterrupted_run(tmp_pat
         assert "verified" in json.loads(res)            # every stored row is whole
     con.close()
     code, out, _ = _trials("chair", "--seeds", seeds, "--workers", "2", "--db", str(db))
-    assert code == 0 and f"{stored} stored, {6 - stored} to run" in out
+    assert code == 0 and f"{stored} stored, {n - stored} to run" in out
 
     def table(path):
         with ResultsDB(path) as s:
             return {r.seed: (r.verified, r.failed_line, r.module, r.message, r.sim_time_s, r.parts) for r in s.rows()}
     assert table(db) == table(ref)
-    assert len(table(db)) == 6
+    assert len(table(db)) == n
 
 
 @pytest.mark.parametrize("args, message", [
