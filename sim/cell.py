@@ -1,4 +1,4 @@
-"""Build a simulated cell from a cell file and a seed (DESIGN §5, §6).
+"""Build a simulated cell from a cell file and a seed (docs/architecture.md §5, §6).
 
 ``build(path_or_spec, seed)`` is what ``somass run`` and the tests call: it
 draws this run's truth from the seed — each part's dimensional error, its

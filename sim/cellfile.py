@@ -1,4 +1,4 @@
-"""The simulator's reading of a cell file: the nominal cell plus what only the cell may know (DESIGN §6; thesis §4.3).
+"""The simulator's reading of a cell file: the nominal cell plus what only the cell may know (docs/architecture.md §6; thesis §4.3).
 
 The nominal part of a cell (constants, locations, parts, hand and edge size,
 which devices it has) is read once by :mod:`somass.cellfile`, the loader the

@@ -1,4 +1,4 @@
-"""The optical sections of a cell file: ``[camera]``, ``[lamp]``, ``[overview]``, ``[stereo]``, ``[fixed.NAME]`` (DESIGN §6).
+"""The optical sections of a cell file: ``[camera]``, ``[lamp]``, ``[overview]``, ``[stereo]``, ``[fixed.NAME]`` (docs/architecture.md §6).
 
 Every field is optional and defaults to the SOMASS cell of thesis §4.3–§4.7
 and the stereo head of §6.2.  Ranges are ``[low, high]`` pairs: a run draws

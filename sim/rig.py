@@ -1,4 +1,4 @@
-"""The cameras of a cell and the robots carrying them, attached to its world (thesis §4.3, §4.5, §5.1, §6.2; DESIGN §6).
+"""The cameras of a cell and the robots carrying them, attached to its world (thesis §4.3, §4.5, §5.1, §6.2; docs/architecture.md §6).
 
 :func:`attach` builds whatever the cell's ``[devices]`` declare
 (:class:`somass.cellfile.DeviceDecl`), with the truth drawn from the seed:

@@ -1,4 +1,4 @@
-"""Cell files: one loader for the whole project (DESIGN §6; thesis §4.1.3, §4.3; ``docs/cell.md``).
+"""Cell files: one loader for the whole project (docs/architecture.md §6; thesis §4.1.3, §4.3; ``docs/cell.md``).
 
 ``load_cell(path)`` reads a cell file once and returns the frozen, validated
 :class:`NominalCell` the software works from; the planner's

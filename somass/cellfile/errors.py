@@ -1,4 +1,4 @@
-"""The one error a cell file can raise, wherever it is read (DESIGN §6, §10).
+"""The one error a cell file can raise, wherever it is read (docs/architecture.md §6, §10).
 
 Every command that takes a cell (``check``, ``run``, ``plan``, ``render``,
 ``experiment``) prints the same words for the same mistake::

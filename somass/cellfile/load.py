@@ -1,4 +1,4 @@
-"""Reading a cell file once: the bounded read, the TOML, and the nominal cell (DESIGN §6; thesis §4.1.3, §4.3).
+"""Reading a cell file once: the bounded read, the TOML, and the nominal cell (docs/architecture.md §6; thesis §4.1.3, §4.3).
 
 :func:`read_document` reads the file (at most :data:`MAX_BYTES`, a regular
 file only), refuses nesting deeper than :data:`MAX_NESTING` before ``tomllib``

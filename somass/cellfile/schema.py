@@ -1,4 +1,4 @@
-"""One way to read a table of a cell file into a frozen dataclass, naming every mistake (DESIGN §6).
+"""One way to read a table of a cell file into a frozen dataclass, naming every mistake (docs/architecture.md §6).
 
 Both sides use it: the nominal loader for ``[hand]`` and ``[edge]``, and the
 simulator for what the software must never see (``[physics]``, ``[camera]``,

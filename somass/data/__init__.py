@@ -1,6 +1,6 @@
 """Where the bundled plans, figures and cells are, and what a name on the command line means.
 
-This is the one place that decides it (DESIGN §3: ``plans/`` ships inside the
+This is the one place that decides it (docs/architecture.md §3: ``plans/`` ships inside the
 wheel as ``somass.data.plans``).  The data is found through
 ``importlib.resources`` inside the installed package, always: a folder called
 ``plans/`` in the user's working directory is never consulted implicitly, so

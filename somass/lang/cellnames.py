@@ -1,4 +1,4 @@
-"""The plan's symbol table, a view of the nominal cell (DESIGN §4, §6).
+"""The plan's symbol table, a view of the nominal cell (docs/architecture.md §4, §6).
 
 The names a plan is written against come from the cell file through the one
 loader, :mod:`somass.cellfile`: the cell's ``[locations]`` (``centre``,
