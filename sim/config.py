@@ -1,8 +1,9 @@
 """The physical constants of a simulated cell, as frozen values (docs/architecture.md §6).
 
 They come from the cell file's ``[physics]``, ``[hand]``, ``[edge]`` and
-``[regrasp_table]`` tables (``sim.cellfile``); the defaults here are the
-SOMASS cell of thesis §4.1.3 and §4.3.  Lengths in mm, masses in kg, time in s.
+``[regrasp_table]`` tables (``sim.cellfile``; the hand's and edge's nominal
+sizes and the regrasp table through the nominal cell of ``somass.cellfile``);
+the defaults here are the SOMASS cell of thesis §4.1.3 and §4.3.  Lengths in mm, masses in kg, time in s.
 """
 from __future__ import annotations
 
