@@ -577,8 +577,12 @@ def _reach_trials(cell: str, seed: int, max_rotation: float):
 @click.option("--cell", "cell", default=None, help="The cell file or bundled cell name (default: the default cell).")
 @click.option("--json", "as_json", is_flag=True, help="Print the trials as JSON; the last line is the summary.")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Run the trials in this many worker processes (as somass trials; default: one after another).")
+@click.option("--db", "db", type=click.Path(dir_okay=False), default=None,
+              help="Store each trial in this results database (as somass trials); a second run resumes.")
 def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None, as_json: bool,
-                       output: str | None) -> None:
+                       output: str | None, workers: int | None = None, db: str | None = None) -> None:
     """The accuracy test of reach (thesis §4.7, figure 4-14): camera 540-600 mm away, pitch 25-35°, yaw -10…20°,
     parts ±30 mm from nominal; the table and the mean and sd of the errors beside the thesis's."""
     import json
@@ -604,7 +608,10 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
         with click.progressbar(items, label="reach trials", file=sys.stderr) as bar:
             yield from bar
 
-    report = ra.run(n, make, seed=seed, max_rotation=max_rotation, progress=progress)
+    if workers is None and db is None:
+        report = ra.run(n, make, seed=seed, max_rotation=max_rotation, progress=progress)
+    else:
+        report = _reach_on_engine(n, cell_path, seed, max_rotation, workers, db)
     if output is not None:
         try:
             write_text(output, ra.csv_text(report))
@@ -621,6 +628,60 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
 
 
 # --- trials at scale: trials, trials report (issue 11) -----------------------
+
+
+def reach_trial(spec: dict, index: int) -> dict:
+    """Trial *index* of the reach accuracy test as JSON data (module-level: a pool worker gets it by reference)."""
+    from somass.experiments import reach_accuracy as ra
+
+    make = _reach_trials(spec["cell"], spec["seed"], spec["max_rotation"])
+    return ra.trial_to_json(ra.run_trial(index, make(index)))
+
+
+def _reach_on_engine(n: int, cell_path: str, seed: int, max_rotation: float, workers: int | None, db: str | None):
+    """The reach accuracy test on the trials machinery: workers, and a results database that resumes."""
+    import os
+
+    from somass.experiments import reach_accuracy as ra
+    from somass.trials import engine
+    from somass.trials.db import DatabaseError, ResultsDB
+    from somass.trials.progress import Progress
+    from somass.trials.spec import content_hash, project_version
+
+    spec = {"cell": cell_path, "seed": seed, "max_rotation": max_rotation}
+    trials: dict[int, ra.Trial] = {}
+    store, key = None, None
+    if db is not None:
+        try:
+            store = ResultsDB(db)
+        except DatabaseError as exc:
+            click.echo(str(exc), err=True)
+            raise SystemExit(EXIT_BAD_INPUT)
+        params = {"seed": seed, "max_rotation": max_rotation, "cell_hash": content_hash(cell_path)}
+        key = store.add_experiment("reach-accuracy", params, project_version())
+        trials.update({i: ra.trial_from_json(d) for i, d in store.experiment_trials(key).items() if i < n})
+    todo = [i for i in range(n) if i not in trials]
+    if store is not None:
+        click.echo(f"reach-accuracy: {len(trials)} of {n} trials stored, {len(todo)} to run; "
+                   f"db: {os.path.abspath(db)}", err=True)
+    bar = Progress(len(todo))
+
+    def on_result(index: int, data: dict) -> None:
+        if store is not None:
+            store.add_experiment_trial(key, index, data["failure"] is None, data)
+        trials[index] = ra.trial_from_json(data)
+        bar.add(data["failure"] is None)
+
+    try:
+        engine.run(spec, todo, reach_trial, on_result, workers=workers or 1)
+    except (engine.TrialCrash, engine.EngineError) as exc:
+        click.echo(f"error: {exc}", err=True)
+        raise SystemExit(EXIT_FAILED)
+    finally:
+        bar.close()
+        if store is not None:
+            store.close()
+    return ra.Report(tuple(trials[i] for i in range(n)), seed, max_rotation)
 
 
 def trial_run(spec: dict, seed: int) -> dict:

@@ -140,6 +140,23 @@ def run_trial(index: int, setup: TrialSetup) -> Trial:
                  setup.frames() if setup.frames else 0, setup.devices.clock.now - t0, None, dict(setup.placement))
 
 
+def trial_to_json(t: Trial) -> dict[str, Any]:
+    """A trial as JSON data (what a worker sends back and the results database keeps)."""
+    d = asdict(t)
+    d["actual"] = list(t.actual)
+    d["reached"] = list(t.reached) if t.reached is not None else None
+    d["placement"] = dict(t.placement)
+    return d
+
+
+def trial_from_json(d: Mapping[str, Any]) -> Trial:
+    """The inverse of :func:`trial_to_json`."""
+    kw = dict(d)
+    kw["actual"] = tuple(kw["actual"])
+    kw["reached"] = tuple(kw["reached"]) if kw.get("reached") is not None else None
+    return Trial(**kw)
+
+
 def run(n: int, make: Callable[[int], TrialSetup], seed: int = 0, max_rotation: float = 15.0,
         progress: Callable[[Iterable[int]], Iterable[int]] | None = None) -> Report:
     """Run *n* trials; ``make(i)`` builds trial *i* (its own seeded cell)."""

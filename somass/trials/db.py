@@ -44,6 +44,12 @@ CREATE TABLE IF NOT EXISTS trials (
     sim_time_s REAL, wall_time_s REAL, parts TEXT NOT NULL, result TEXT NOT NULL,
     version TEXT NOT NULL, finished REAL NOT NULL,
     PRIMARY KEY (series, seed));
+CREATE TABLE IF NOT EXISTS experiments (
+    key TEXT PRIMARY KEY, name TEXT NOT NULL, params TEXT NOT NULL, version TEXT NOT NULL, created REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS experiment_trials (
+    experiment TEXT NOT NULL REFERENCES experiments(key), idx INTEGER NOT NULL, ok INTEGER NOT NULL,
+    result TEXT NOT NULL, finished REAL NOT NULL,
+    PRIMARY KEY (experiment, idx));
 """
 
 
@@ -124,6 +130,27 @@ class ResultsDB:
              float(result.get("sim_time_s") or 0.0), float(result.get("wall_time_s") or 0.0),
              json.dumps(result.get("parts") or {}, sort_keys=True), json.dumps(result, sort_keys=True),
              spec.version, time.time()))
+
+    # --- experiments (somass experiment …): the same file, one row per trial ---------------
+    def add_experiment(self, name: str, params: dict[str, Any], version: str) -> str:
+        """Register an experiment series; its key is its name, parameters (content hashes among them) and version."""
+        import hashlib
+
+        ident = json.dumps({"name": name, "params": params, "version": version}, sort_keys=True)
+        key = hashlib.sha256(ident.encode()).hexdigest()[:16]
+        self._conn.execute("INSERT OR IGNORE INTO experiments VALUES (?,?,?,?,?)",
+                           (key, name, json.dumps(params, sort_keys=True), version, time.time()))
+        return key
+
+    def add_experiment_trial(self, key: str, index: int, ok: bool, result: dict) -> None:
+        """Store one finished experiment trial in its own transaction."""
+        self._conn.execute("INSERT OR REPLACE INTO experiment_trials VALUES (?,?,?,?,?)",
+                           (key, int(index), int(bool(ok)), json.dumps(result, sort_keys=True), time.time()))
+
+    def experiment_trials(self, key: str) -> dict[int, dict]:
+        """The stored trials of an experiment series, by index."""
+        cur = self._conn.execute("SELECT idx, result FROM experiment_trials WHERE experiment = ?", (key,))
+        return {i: json.loads(r) for i, r in cur}
 
     # --- reading -------------------------------------------------------------------
     def stored_seeds(self, spec: TrialSpec) -> set[int]:
