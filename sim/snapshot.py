@@ -20,18 +20,24 @@ CAMERAS = ("camera", "left", "right", "overview")
 def start_frame(cell=None, seed: int = 0, camera: str = "camera", colour: bool = True) -> np.ndarray:
     """The first frame camera *camera* grabs in the cell *cell* (a path or None for the default) with *seed*.
 
-    Raises ``sim.cellfile.CellError`` (located at the bad field) for a bad cell file, ``ValueError`` for an
-    unknown camera or one the cell lacks.
+    *camera* is a camera of the cell by name (``eye``, ``left`` …), ``camera``
+    for the cell's primary camera, or ``overview``.  Raises
+    ``sim.cellfile.CellError`` (located at the bad field) for a bad cell file,
+    ``ValueError`` for a camera the cell lacks.
     """
     from sim.cell import build
 
-    if camera not in CAMERAS:
-        raise ValueError(f"no camera {camera!r}: the cameras are {', '.join(CAMERAS)}")
     c = build(cell, seed)
-    grabber = getattr(c.rig, camera)
+    if camera == "overview":
+        grabber = c.rig.overview
+    elif camera in c.rig.cameras:
+        grabber = c.rig.cameras[camera]
+    else:
+        grabber = getattr(c.rig, camera, None) if camera in CAMERAS else None
     if grabber is None:
         have = ', '.join(c.rig.cameras) or 'none'
-        raise ValueError(f"the cell {c.spec.name!r} has no {camera} camera (it has: {have})")
+        what = "primary camera" if camera == "camera" else f"camera {camera!r}"
+        raise ValueError(f"the cell {c.spec.name!r} has no {what} (it has: {have})")
     return grabber.grab(colour=colour)
 
 

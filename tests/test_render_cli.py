@@ -52,7 +52,7 @@ def test_a_bad_cell_field_is_named_and_no_file_is_written(tmp_path):
     out = tmp_path / "z.png"
     r = run("--cell", str(bad), "-o", str(out))
     assert r.exit_code == 2
-    assert "[camera].focal" in r.output and str(bad) in r.output
+    assert "error: field camera.focal: " in r.output and str(bad) in r.output
     assert "Traceback" not in r.output and not out.exists()
 
 
