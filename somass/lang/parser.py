@@ -12,7 +12,9 @@ is an error message rather than a ``RecursionError``.
 from __future__ import annotations
 
 import bisect
+import contextlib
 import functools
+import gc
 import math
 import re
 from dataclasses import dataclass
@@ -367,12 +369,39 @@ def split_lines(text: str) -> list[str]:
     return lines
 
 
+@contextlib.contextmanager
+def _no_cycle_collection():
+    """Pause Python's cyclic garbage collector while the tree is built.
+
+    A plan's tree is hundreds of thousands of small acyclic objects, and the
+    collector's passes over the growing heap made parsing a 1 MiB plan 2.5
+    times slower than linear (10 s against 4 s).  Nothing built here forms a
+    cycle that must be freed early; the collector resumes afterwards.
+    """
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def parse(text: str, path: str = "<plan>") -> ast.Program:
     """Parse a whole plan.  Raises :class:`PlanError` carrying every syntax and block error found."""
+    with _no_cycle_collection():
+        return _parse(text, path)
+
+
+def _parse(text: str, path: str) -> ast.Program:
     lines = split_lines(text)
     diags: list[Diagnostic] = []
 
     def diag(span: Span, msg: str) -> None:
+        if len(diags) > MAX_DIAGNOSTICS:
+            return
+        if len(diags) == MAX_DIAGNOSTICS:
+            msg = f"too many problems: parsing stopped after {MAX_DIAGNOSTICS}"
         src = lines[span.line - 1] if 0 < span.line <= len(lines) else ""
         diags.append(Diagnostic(path, span, msg, src))
 
@@ -383,8 +412,7 @@ def parse(text: str, path: str = "<plan>") -> ast.Program:
         diag(Span.at(MAX_PLAN_LINES + 1, 1), f"too many lines ({len(lines)}; a plan is at most {MAX_PLAN_LINES} lines)")
         raise PlanError(diags)
     for i, src in enumerate(lines, start=1):
-        if len(diags) >= MAX_DIAGNOSTICS:
-            diag(Span.at(i, 1), f"too many problems: parsing stopped after {MAX_DIAGNOSTICS}")
+        if len(diags) > MAX_DIAGNOSTICS:
             break
         if src.count("(") > MAX_DEPTH and _paren_depth(src) > MAX_DEPTH:
             diag(Span.at(i, 1, len(src)), f"parentheses nested too deeply (more than {MAX_DEPTH} levels)")

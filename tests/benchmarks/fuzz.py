@@ -44,37 +44,35 @@ DOORS = {
 }
 
 
-def campaign(door: str, n: int, seed: int, memory_every: int, counts, worst, breaches, progress) -> None:
+def one(door: str, i: int, seed: int, memory_every: int, counts, worst, breaches) -> None:
+    """Generate input *i* of *door* and feed it to the door, recording the outcome, time and heap."""
     gen, run = DOORS[door]
-    for i in range(n):
-        s = seed * 1_000_003 + i
-        x = gen(random.Random(f"{door}:{s}"))
-        t0 = time.perf_counter()
+    s = seed * 1_000_003 + i
+    x = gen(random.Random(f"{door}:{s}"))
+    t0 = time.perf_counter()
+    try:
+        out = run(x)
+    except Exception as exc:  # the point of the campaign: count what escapes, keep going
+        out = f"uncaught:{type(exc).__name__}"
+        print(f"{door} seed {s}: {type(exc).__name__}: {str(exc)[:200]}", file=sys.stderr)
+    dt = time.perf_counter() - t0
+    peak = 0
+    if memory_every and (i % memory_every == 0 or len(x) >= ALWAYS_MEASURE):
+        tracemalloc.start()   # a second run, traced: tracemalloc slows a run several times
         try:
-            out = run(x)
-        except Exception as exc:  # the point of the campaign: count what escapes, keep going
-            out = f"uncaught:{type(exc).__name__}"
-            print(f"{door} seed {s}: {type(exc).__name__}: {str(exc)[:200]}", file=sys.stderr)
-        dt = time.perf_counter() - t0
-        peak = 0
-        if memory_every and (i % memory_every == 0 or len(x) >= ALWAYS_MEASURE):
-            tracemalloc.start()   # a second run, traced: tracemalloc slows a run several times
-            try:
-                run(x)
-            except Exception:  # already counted above
-                pass
-            peak = tracemalloc.get_traced_memory()[1]
-            tracemalloc.stop()
-        counts[door][out] += 1
-        w = worst[door]
-        if dt > w["seconds"]:
-            w.update(seconds=dt, seconds_seed=s, seconds_size=len(x))
-        if peak > w["bytes"]:
-            w.update(bytes=peak, bytes_seed=s, bytes_size=len(x))
-        if len(x) <= (1 << 20) and (dt > GOAL_SECONDS or peak > GOAL_BYTES):
-            breaches.append((door, s, len(x), round(dt, 2), peak))
-        if progress and (i + 1) % progress == 0:
-            print(f"  {door}: {i + 1}/{n}", file=sys.stderr, flush=True)
+            run(x)
+        except Exception:  # already counted above
+            pass
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+    counts[door][out] += 1
+    w = worst[door]
+    if dt > w["seconds"]:
+        w.update(seconds=dt, seconds_seed=s, seconds_size=len(x))
+    if peak > w["bytes"]:
+        w.update(bytes=peak, bytes_seed=s, bytes_size=len(x))
+    if len(x) <= (1 << 20) and (dt > GOAL_SECONDS or peak > GOAL_BYTES):
+        breaches.append((door, s, len(x), round(dt, 2), peak))
 
 
 def main(argv=None) -> int:
@@ -86,6 +84,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--memory-every", type=int, default=100, help="measure the heap every K-th input (0: never)")
     ap.add_argument("--progress", type=int, default=0, help="print progress every K inputs")
+    ap.add_argument("--max-seconds", type=float, default=0, help="stop (and print the counts) after S seconds")
     a = ap.parse_args(argv)
     sizes = {"plan": a.n, "shape": a.shapes if a.shapes is not None else a.n // 10,
              "header": a.headers if a.headers is not None else a.n // 10,
@@ -96,11 +95,29 @@ def main(argv=None) -> int:
     for door in DOORS:   # warm up: build the parser, discover the modules, import the loaders
         DOORS[door][1](DOORS[door][0](random.Random(-1)))
     t0 = time.perf_counter()
-    for door, n in sizes.items():
-        campaign(door, n, a.seed, a.memory_every, counts, worst, breaches, a.progress)
+    # The doors are interleaved in proportion to their sizes, so a campaign stopped early by
+    # --max-seconds or Ctrl-C has covered every door; the counts are printed either way.
+    total = max(sizes.values())
+    done = {d: 0 for d in DOORS}
+    try:
+        for k in range(total):
+            for door, n in sizes.items():
+                while done[door] < n and done[door] * total <= k * n:
+                    one(door, done[door], a.seed, a.memory_every, counts, worst, breaches)
+                    done[door] += 1
+            if a.progress and (k + 1) % a.progress == 0:
+                print(f"  {k + 1}/{total}: " + ", ".join(f"{d} {v}" for d, v in done.items()), file=sys.stderr,
+                      flush=True)
+            if a.max_seconds and time.perf_counter() - t0 > a.max_seconds:
+                print(f"stopped after --max-seconds {a.max_seconds:g}", file=sys.stderr)
+                break
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+    sizes = done
     wall = time.perf_counter() - t0
     uncaught = 0
-    print(f"fuzz campaign: seed {a.seed}, {sum(sizes.values())} inputs in {wall:.0f} s")
+    print(f"fuzz campaign: seed {a.seed}, {sum(sizes.values())} inputs in {wall:.0f} s "
+          f"(python tests/benchmarks/fuzz.py {' '.join(argv if argv is not None else sys.argv[1:])})")
     for door in DOORS:
         c = counts[door]
         if not sizes[door]:
