@@ -83,3 +83,20 @@ def test_taxonomy_groups_by_module_and_assumption():
     assert s["interval"] == [round(v, 4) for v in wilson(2, 7)]
     assert s["throughput_per_s"] == 1.0
     assert s["failures"] == groups
+
+
+def test_progress_line_counts_rate_verified_and_eta():
+    import io
+
+    from somass.trials.progress import Progress
+
+    p = Progress(10, stream=io.StringIO(), enabled=True)
+    for v in (True, False, True, True):
+        p.add(v)
+    line = p.line(now=p._t0 + 2.0)
+    assert "4/10" in line and " 2.00/s" in line and "verified 3/4" in line and "ETA     3 s" in line
+    assert "\r" in p.stream.getvalue()
+    quiet = Progress(3, stream=io.StringIO())         # not a terminal: draws nothing
+    quiet.add(True)
+    quiet.close()
+    assert quiet.stream.getvalue() == ""

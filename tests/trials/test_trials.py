@@ -153,6 +153,33 @@ def test_kill_9_of_the_parent_then_resume_counts_as_an_uninterrupted_run(tmp_pat
     assert table(db) == table(ref)
     assert len(table(db)) == n
 
+    # kill -9 of a worker: its trials in flight are run again in a new pool, and the run completes
+    db2 = tmp_path / "worker-killed.sqlite"
+    proc = subprocess.Popen(cmd[:-1] + [str(db2)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path,
+                            text=True)
+    try:
+        deadline = time.monotonic() + 120
+        victim = None
+        while time.monotonic() < deadline and proc.poll() is None and victim is None:
+            kids = _children(proc.pid)
+            if kids and db2.exists():
+                try:
+                    stored = sqlite3.connect(str(db2)).execute("SELECT count(*) FROM trials").fetchone()[0]
+                except sqlite3.OperationalError:
+                    stored = 0
+                if stored >= 1:
+                    victim = kids[0]
+                    os.kill(victim, signal.SIGKILL)
+            time.sleep(0.05)
+        assert victim is not None, "no worker was killed"
+        out, err = proc.communicate(timeout=180)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, err
+    assert table(db2) == table(ref)
+
 
 @pytest.mark.parametrize("args, message", [
     (["chair", "--seeds", "5:2"], "need 0 <= A < B"),
