@@ -80,14 +80,11 @@ def find_part(ctx) -> PartView:
         # the picture higher up) is told apart by that.
         up = ctx.call("find-hand-marker") - mid
         expect = mid - up * (2 * H / MARKER_HEIGHT)
-        x0 = int(max(0, expect[0] - HALF_WIDTH * s))
-        x1 = int(min(W, expect[0] + HALF_WIDTH * s))
-        y0 = int(max(0, min(expect[1] - ABOVE * s, mid[1] - ABOVE_TIPS * s)))   # a steep view puts the part up by the tips
-        y1 = int(min(Hh, expect[1] + BELOW * s))
-        if x1 - x0 < MIN_WINDOW or y1 - y0 < MIN_WINDOW:
+        win = _search_window(expect, mid, s, (W, Hh))
+        if win is None:
             why = "the view below the hand is outside the picture"
             continue
-        win = (x0, y0, x1 - x0, y1 - y0)
+        x0, y0, x1, y1 = win[0], win[1], win[0] + win[2], win[1] + win[3]
         g = without_fingers(tips, closed, opened)
         sub = g[y0:y1, x0:x1]
         lo, hi = np.percentile(sub, (CLOTH_PERCENTILE, PART_PERCENTILE))
@@ -96,18 +93,7 @@ def find_part(ctx) -> PartView:
                                              f"({hi - lo:.0f} grey levels)")
         w = int(min(WORM_MAX, max(WORM_MIN, round(cube * s / WORM_PER_CUBE))))   # the corner filter's worm (§8.5)
         scene = analyse(g, window=win, min_area=(MIN_SIDE * cube * s) ** 2, w=w, a=WORM_ARC * w)
-        best, best_d = None, math.inf
-        for o in scene.objects:
-            if len(o.corners) < MIN_CORNERS:
-                continue
-            ys = o.boundary[:, 1]
-            if int(ys.min()) <= y0 + CUT_MARGIN:  # cut by the window: another part behind, or the hand
-                continue
-            i = int(np.argmin(o.corners[:, 1]))
-            top = o.corners[i].astype(float)
-            dist = float(np.hypot(*(top - expect)))
-            if dist < best_d:
-                best, best_d, best_i = o, dist, i
+        best, best_i = _nearest_top(scene.objects, y0, expect)
         if best is None:
             why = "no object below the hand"
             continue
@@ -125,3 +111,38 @@ def find_part(ctx) -> PartView:
         good_b = MIN_EDGE * cube * s <= b.length <= MAX_EDGE * cube * s
         return PartView(tuple(best.corners[best_i].astype(float)), a, b if good_b else None, tips, scene.threshold)
     raise ModuleFailure("find-part", f"no good edge below the hand in {TRIES} tries ({why})")
+
+
+def _search_window(expect: np.ndarray, mid: np.ndarray, s: float, frame: tuple[int, int]):
+    """The (x, y, w, h) window round the expected top, clipped to the frame; None if too little is left.
+
+    A steep view puts the part up by the fingertips, so the window reaches at least ABOVE_TIPS above them.
+    """
+    x0 = int(max(0, expect[0] - HALF_WIDTH * s))
+    x1 = int(min(frame[0], expect[0] + HALF_WIDTH * s))
+    y0 = int(max(0, min(expect[1] - ABOVE * s, mid[1] - ABOVE_TIPS * s)))
+    y1 = int(min(frame[1], expect[1] + BELOW * s))
+    if x1 - x0 < MIN_WINDOW or y1 - y0 < MIN_WINDOW:
+        return None
+    return (x0, y0, x1 - x0, y1 - y0)
+
+
+def _nearest_top(objects, y0: int, expect: np.ndarray):
+    """(outline, index of its top corner) of the object whose top corner is nearest *expect*; (None, 0) if none.
+
+    Outlines with too few corners, or cut by the window's top edge (another part behind, or the hand),
+    are passed over.
+    """
+    best, best_d, best_i = None, math.inf, 0
+    for o in objects:
+        if len(o.corners) < MIN_CORNERS:
+            continue
+        ys = o.boundary[:, 1]
+        if int(ys.min()) <= y0 + CUT_MARGIN:
+            continue
+        i = int(np.argmin(o.corners[:, 1]))
+        top = o.corners[i].astype(float)
+        dist = float(np.hypot(*(top - expect)))
+        if dist < best_d:
+            best, best_d, best_i = o, dist, i
+    return best, best_i
