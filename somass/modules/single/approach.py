@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 from somass.modules.single import servo as sv
-from somass.modules.single.design import FAMILY, H, NEAR, PROBE_STEP
-from somass.modules.single.feel import feel_across
+from somass.modules.single.design import FAMILY, H, NEAR
+from somass.modules.single.feel import STEP_IN, feel_across
 from somass.modules.single.pictures import rig
 from somass.modules.single.tracking import settle_tips
 from somass.modules.single.views import PartView, ReachResult, Servo
@@ -36,7 +36,8 @@ TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
               "to the edge, down near the part, servo to the near point.",
     params=(param("view", "value", doc="PartView from find-part: the top corner and its edges"),),
     assumptions=("the hand is 2h above the part's top", "the camera does not move", "the part's height is known"),
-    uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel", "hand-move-down-close", "hand-move"),
+    uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel", "hand-move-down-close", "hand-move",
+          "hand-feel-edge"),
     failures=("the camera is near the horizontal", "hand-move-above did not converge"),
     section="§4.4.1, §7.3, figure 4-10, appendix A", family=FAMILY, level="ground",
     returns="ReachResult: the hand's final x, y, yaw and the grasped cube's centre",
@@ -67,6 +68,11 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     stepped = ctx.call("hand-move-down-close", top, inward)
     if stepped > 0:
         edge_mid = _feel_for_the_face(ctx, top, inward, ay)
+    # and feel where the far edge is: the camera put it within a few mm, mostly along its line of sight
+    edge_mid = ctx.call("hand-feel-edge", top, -inward, edge_mid)
+    back = edge_mid - np.asarray(hand.here().position[:2])
+    ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
+    hand.wait()
     cx, cy = edge_mid + 0.5 * ctx.cube * inward
     return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
                        servo.rotations, servo.recoveries, elevation, chose)
@@ -142,7 +148,7 @@ def _feel_for_the_face(ctx, top: float, inward: np.ndarray, ay: np.ndarray) -> n
     """
     hand = ctx.hand()
     probe = np.asarray(hand.here().position[:2])
-    edge_mid = probe + (ctx.hand_shape.finger_width / 2.0 - PROBE_STEP / 2.0) * inward
+    edge_mid = probe + (ctx.hand_shape.finger_width / 2.0 - STEP_IN / 2.0) * inward
     ctx.call("hand-move", *(float(v) for v in (FEEL_IN * inward)), 0.0)
     hand.wait()
     side = feel_across(ctx, top, ay)

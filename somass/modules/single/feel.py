@@ -15,7 +15,15 @@ from somass.registry import ModuleFailure, behaviour, param
 PROBE_DEPTH = 12.0      #: mm below the top the fingers may go looking for it
 TOUCH_TOL = 5.0         #: mm: a touch this close to the top's height is the top
 MAX_STEP_IN = 72.0      #: mm: the furthest hand-move-down-close steps towards the camera
+#: mm per step of hand-move-down-close towards the camera: the closed fingers stay on the top face over a
+#: cube plus their width, so half a cube cannot step over it, and hand-feel-edge finds the edge within the
+#: last step (its search reaches EDGE_SEARCH either side of the step's middle)
+STEP_IN = 15.0
 FEEL_REACH = 2.0        #: cubes: the furthest feel-across steps each way before it stops looking for the face's side
+#: mm either side of the camera's far edge that hand-feel-edge looks for it: reach's worst position error on
+#: the §4.7 set-up is 3.2 mm and on the chair's 5.3 mm (seeds 0-59 of both cells, before this module)
+EDGE_SEARCH = 8.0
+EDGE_RES = 0.5          #: mm: hand-feel-edge halves the interval until it is this short (the gaps are 2 mm)
 
 
 def touch(ctx, top: float) -> float:
@@ -66,9 +74,9 @@ def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> float:
                 raise ModuleFailure("hand-move-down-close", f"no top face within {MAX_STEP_IN:.0f} mm towards the camera")
             ctx.call("hand-move", 0.0, 0.0, above - z)
             hand.wait()
-            ctx.call("hand-move", float(inward[0]) * PROBE_STEP, float(inward[1]) * PROBE_STEP, 0.0)
+            ctx.call("hand-move", float(inward[0]) * STEP_IN, float(inward[1]) * STEP_IN, 0.0)
             hand.wait()
-            stepped += PROBE_STEP
+            stepped += STEP_IN
     finally:
         ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
         hand.wait()
@@ -111,3 +119,72 @@ def feel_across(ctx, top: float, across: np.ndarray) -> float | None:
         gripper.open()
         gripper.wait()
     return 0.5 * (ends[0] + ends[1])
+
+
+@behaviour(
+    "hand-feel-edge",
+    objective="Find the top face's far edge by touch: lower the closed fingers at points across the edge the "
+              "camera saw, halving the interval between a touch on the face and one off it.",
+    params=(param("top", "value", doc="the height of the part's top face (mm), from the plan's location"),
+            param("outward", "value", doc="unit approach-plane direction away from the camera, across the edge"),
+            param("edge", "value", doc="(x, y) mm: a point of the far edge as the camera saw it")),
+    assumptions=("the hand is empty and above the top face, its x axis across the edge (hand-rotate-to-parallel)",
+                 "beyond the far edge nothing is as high as the top face (the grasped cube is the top one, §4.6)"),
+    uses=("hand-move",),
+    failures=("the fingers are not on the top face 8 mm inside the edge the camera saw",
+              "the fingers are still on the top face 8 mm beyond the edge the camera saw",
+              "touched something well above the part's top"),
+    section="beyond the thesis: hand-move-down-close (§4.4.1) made exact for zpick's single snap (§4.1.3)",
+    family=FAMILY, level="ground",
+    returns="(x, y) mm: the point of the far edge, felt, nearest to *edge*",
+)
+def hand_feel_edge(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -> np.ndarray:
+    """Why: the camera places the far edge within a few mm, and the error is mostly along its line of sight
+    (the hand's x after hand-face-camera).  zget's double snap centres the part both ways and takes such an
+    error out; zpick (the zed, two cubes on top) snaps once, across the jaws only, so an error along the
+    hand's x stays in the part's place, and the figure's gaps are 2 mm (seeds 0-59: the zed was put a cube
+    too high whenever reach was more than about 1.6 mm off along x).
+
+    The closed fingertips' footprint is the finger width along the hand's x; they stay on the face while
+    the footprint's side towards the camera is inside the edge."""
+    hand, gripper, _, _ = rig(ctx)
+    shape = ctx.hand_shape
+    outward = np.asarray(outward, float)
+    base = np.asarray(edge, float)
+    level = top + shape.tip_length / 2.0
+    above = level + PROBE_CLEAR
+    gripper.close()
+    gripper.wait()
+
+    def on(w: float) -> bool:
+        """A touch with the footprint's near side at *w* mm beyond the camera's edge: on the face?"""
+        ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+        hand.wait()
+        d = base + (w + shape.finger_width / 2.0) * outward - np.asarray(hand.here().position[:2])
+        ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+        hand.wait()
+        z = touch(ctx, top)
+        if z > level + TOUCH_TOL:
+            raise ModuleFailure("hand-feel-edge", f"touched something {z - level:.0f} mm above the part's top")
+        return z > level - TOUCH_TOL
+
+    try:
+        lo, hi = -EDGE_SEARCH, EDGE_SEARCH
+        if not on(lo):
+            raise ModuleFailure("hand-feel-edge", f"the fingers are not on the top face {EDGE_SEARCH:.0f} mm "
+                                                  "inside the edge the camera saw")
+        if on(hi):
+            raise ModuleFailure("hand-feel-edge", f"the fingers are still on the top face {EDGE_SEARCH:.0f} mm "
+                                                  "beyond the edge the camera saw")
+        while hi - lo > EDGE_RES:
+            mid = 0.5 * (lo + hi)
+            if on(mid):
+                lo = mid
+            else:
+                hi = mid
+    finally:
+        ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+        hand.wait()
+        gripper.open()
+        gripper.wait()
+    return base + 0.5 * (lo + hi) * outward

@@ -95,8 +95,8 @@ def head_look_down(ctx) -> np.ndarray:
     objective="Move the hand to above p while the camera follows it, then aim the camera at the part below the hand.",
     params=(param("p", "transform", "in", "the part's nominal location"),),
     assumptions=("the camera sees the hand at the start (meeting)",),
-    uses=("find-hand-marker", "hand-move-to", "head-follow", "head-look-down", "hand-face-camera"),
-    failures=("lost the moving hand", "no hand marker in view"),
+    uses=("find-hand-marker", "hand-move-to", "head-follow", "head-look-down", "head-find-view", "hand-face-camera"),
+    failures=("lost the moving hand", "no hand marker in view", "head-find-view: the view is still too steep"),
     section="§4.5, §7.3, appendix A", family=FAMILY,
 )
 def head_follow_hand_to(ctx, p: Transform) -> None:
@@ -106,5 +106,12 @@ def head_follow_hand_to(ctx, p: Transform) -> None:
     ctx.call("hand-move-to", Transform.xyz_rz(x, y, z + 2 * H, p.yaw))
     ctx.call("head-follow")
     hand.wait()
-    ctx.call("head-look-down")
+    try:
+        ctx.call("head-look-down")
+    except ModuleFailure:
+        # From nearly overhead, pan turns the picture about its middle instead of moving the marker across
+        # it, so the marker may not settle; head-find-view centres it by itself, lowers the view and looks
+        # down again (and fails by name if it cannot).
+        pass
+    ctx.call("head-find-view")        # ours: a camera over the hand moves back to a view of 50° or less
     ctx.call("hand-face-camera")      # ours: the RTX stays put, so far to the side the fingers are seen obliquely

@@ -48,6 +48,18 @@ def head_move_to(ctx, name: str) -> None:
     ctx.head_of().move_to(name)
 
 
+@behaviour("head-move", objective="Translate the camera along its own axes (x right, y down, z along the line of sight; "
+                                 "mm) and wait until it is still.",
+           params=(param("dx", "value"), param("dy", "value"), param("dz", "value")),
+           section=_MOTION + "; the RTX is an arm (§4.5), so it can carry the camera elsewhere",
+           family=FAMILY, level="ground")
+def head_move(ctx, dx: float, dy: float, dz: float) -> None:
+    """Look-and-move (§7.3): the next picture is taken with the head still."""
+    head = ctx.head_of()
+    head.move(dx, dy, dz)
+    head.wait()
+
+
 @behaviour("head-rotate", objective="Pan and tilt the camera head and wait until it is still.",
            params=(param("pan", "value"), param("tilt", "value")), section=_MOTION, family=FAMILY, level="ground")
 def head_rotate(ctx, pan: float, tilt: float) -> None:

@@ -19,7 +19,11 @@ MOVE_TOL = 0.5          #: mm: hand-move-above stops when its estimated remainin
 PX_TOL = 0.7            #: pixels: ... or when the image error is below the centroids' noise
 MIN_UPDATE = 2.0        #: mm: shorter moves do not update T (their image is mostly centroid noise)
 MAX_MOVES = 10          #: hand-move-above gives up after this many moves
-MAX_TRAVEL = 75.0       #: mm: hand-move-above never goes further than this (the part is within ±30 mm, §4.8)
+#: mm: hand-move-above never goes further than this: the part is within ±30 mm of its place (42 mm
+#: diagonally, §4.8), and the edge the camera takes may be a hidden cube's up to 2.5 cubes (75 mm) beyond the
+#: grasped cube's middle (the ell seen end-on from above 27°, figure 4-15), which hand-move-down-close then
+#: feels its way back from; further than that, the fingertips or the edge were mistaken
+MAX_TRAVEL = 120.0
 WITHIN = 2.0            #: mm: the estimated error at which moves are counted "to 2 mm" (figure 4-14, §4.7)
 #: mm added to twice MOVE_TOL for the last move's noise floor: a servo still this close after MAX_MOVES is
 #: at the centroids' noise and stops as converged (set by hand with the first reach, commit db07de9).
