@@ -445,8 +445,7 @@ def _parse(text: str, path: str) -> ast.Program:
             except _Bad as bad:
                 diag(bad.span, bad.message)
                 continue
-            if len(shapes) < _MAX_SHAPES and len(sig) <= _MAX_SHAPE_TOKENS:
-                shapes[sig] = skel
+            _keep_shape(shapes, sig, skel)
         try:
             item = _Builder(tokens).line(skel)
         except _Bad as bad:
@@ -463,9 +462,21 @@ def _parse(text: str, path: str) -> ast.Program:
 
 #: Shapes kept (bounded, so hostile input cannot grow the cache without limit).
 _MAX_SHAPES = 4096
-#: Only lines of at most this many tokens are kept as shapes: long lines are rare and seldom repeat,
-#: and the cache then holds at most _MAX_SHAPES x _MAX_SHAPE_TOKENS nodes, whatever the input.
-_MAX_SHAPE_TOKENS = 64
+#: Tokens the kept shapes may have in all (each costs a node or so of memory): the cache stays
+#: under ~50 MB whatever the input, and a long line that repeats is still parsed by lark once.
+_MAX_SHAPE_TOKENS = 250_000
+
+
+def _keep_shape(shapes: dict, sig: tuple, skel) -> None:
+    """Keep *skel* for lines of token types *sig*, while the cache is within its bounds."""
+    used = shapes.get(_TOKENS_KEPT, 0)
+    if len(shapes) <= _MAX_SHAPES and used + len(sig) <= _MAX_SHAPE_TOKENS:
+        shapes[sig] = skel
+        shapes[_TOKENS_KEPT] = used + len(sig)
+
+
+#: The cache's own entry: how many tokens its shapes hold (not a tuple, so no line's signature).
+_TOKENS_KEPT = "tokens kept"
 
 
 def _too_long(tokens) -> tuple[Span, str] | None:

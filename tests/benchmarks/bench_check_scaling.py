@@ -4,9 +4,10 @@
 
 For each shape, plans of 1 KiB, 4 KiB, ... up to ``--max-kib`` are checked
 (``check_bytes``: decode, parse, check, with the default cell and modules);
-printed are the seconds, the microseconds per byte, the Python heap peak
+printed are the wall and CPU seconds (best of ``--repeat``), the CPU
+microseconds per byte, the Python heap peak
 (tracemalloc, a separate run) and, per shape, the ratio of the largest
-input's time per byte to the smallest's.  Goal (docs/limits.md): the ratio
+input's CPU time per byte to the smallest's.  Goal (docs/limits.md): the ratio
 is at most 3, that is, cost linear in the input.
 
 Shapes (each once quadratic, or a baseline):
@@ -16,6 +17,7 @@ Shapes (each once quadratic, or a baseline):
 * ``sum-line``: one line ``x = 1+1+1...`` (1 MB took 13.5 s and 1.19 GB);
 * ``defined-then-undefined``: N names assigned, then N misspelt (the did-you-mean's index);
 * ``plan56``: the thesis's plan repeated (clean, the common case);
+* ``long-lines``: clean lines of 30 to 90 tokens (each shape parsed by lark once, then cached);
 * ``distinct``: lines of many different expression shapes (each one new to the skeleton cache).
 """
 from __future__ import annotations
@@ -54,18 +56,21 @@ def shapes(size: int) -> dict[str, bytes]:
         "sum-line": ("x = 1" + "+1" * max(1, (size - 6) // 2) + "\n").encode(),
         "defined-then-undefined": _fill(lambda i: f"v{i // 2} = 1\n" if i % 2 == 0 else f"y = v{i // 2}x\n", size),
         "plan56": _fill(lambda i: plan56[i % len(plan56)], size),
+        "long-lines": _fill(lambda i: "CALL zmanip(table, RZ(-180):RY(-90),1,0,2,RZ(0),0,0,2)\n" if i % 2 else
+                            "x = " + "+".join(["(1*2)"] * 30) + "\n", size),
         "distinct": _fill(lambda i: f"x{i % 97} = " + "+".join(["(1*2)"] * (1 + i % 13)) + "-" * (i % 5) + "3\n",
                           size),
     }
 
 
-def timed(data: bytes, registry, names, repeat: int) -> float:
-    best = float("inf")
+def timed(data: bytes, registry, names, repeat: int) -> tuple[float, float]:
+    """Best wall and best CPU seconds of *repeat* checks (CPU time is steadier on a shared machine)."""
+    wall = cpu = float("inf")
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         check_bytes(data, "bench.txt", registry, names)
-        best = min(best, time.perf_counter() - t0)
-    return best
+        wall, cpu = min(wall, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+    return wall, cpu
 
 
 def heap(data: bytes, registry, names) -> int:
@@ -90,20 +95,20 @@ def main(argv=None) -> int:
         k *= 4
     if sizes[-1] != a.max_kib << 10:
         sizes.append(a.max_kib << 10)
-    print(f"{'shape':24} {'bytes':>8} {'seconds':>8} {'us/byte':>8} {'heap MiB':>8}  problems")
+    print(f"{'shape':24} {'bytes':>8} {'wall s':>8} {'CPU s':>8} {'CPU us/B':>8} {'heap MiB':>8}  problems")
     worst_ratio = 0.0
     for name in shapes(1):
         per_byte = []
         for size in sizes:
             data = shapes(size)[name]
-            t = timed(data, registry, names, a.repeat if size < (256 << 10) else 1)
+            wall, t = timed(data, registry, names, a.repeat if size < (256 << 10) else 1)
             peak = heap(data, registry, names)
             n = len(check_bytes(data, "bench.txt", registry, names))
             per_byte.append(t / len(data))
-            print(f"{name:24} {len(data):8d} {t:8.3f} {1e6 * t / len(data):8.3f} {peak / 2**20:8.1f}  {n}")
+            print(f"{name:24} {len(data):8d} {wall:8.3f} {t:8.3f} {1e6 * t / len(data):8.3f} {peak / 2**20:8.1f}  {n}")
         ratio = per_byte[-1] / per_byte[0]
         worst_ratio = max(worst_ratio, ratio)
-        print(f"{name:24} ratio of time per byte, {sizes[-1] >> 10} KiB / {sizes[0] >> 10} KiB: {ratio:.2f}")
+        print(f"{name:24} ratio of CPU time per byte, {sizes[-1] >> 10} KiB / {sizes[0] >> 10} KiB: {ratio:.2f}")
     print(f"worst ratio {worst_ratio:.2f} (goal <= 3)")
     return 0
 
