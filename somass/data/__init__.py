@@ -145,12 +145,16 @@ def resolve(kind: str, name: str | Path) -> Path:
 
 
 def unknown_message(kind: str, name: str) -> str:
-    """``NAME: error: no such KIND file (and no bundled KIND of that name); did you mean …?``"""
+    """``NAME: error: cannot read the file: no such KIND file, and no bundled KIND of that name; did you mean …?``
+
+    The wording of the loaders' own unreadable-file errors, so a command says
+    the same whatever kind of input it could not find.
+    """
     stem = _bundled_name(kind, name) or PurePosixPath(name).name
     close = difflib.get_close_matches(stem, list(items(kind)), n=SUGGESTIONS, cutoff=0.5)
     hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else \
         f" (bundled {kind}s: {', '.join(items(kind))}; see `somass data`)"
-    return f"{name}: error: no such {kind} file (and no bundled {kind} of that name){hint}"
+    return f"{name}: error: cannot read the file: no such {kind} file, and no bundled {kind} of that name{hint}"
 
 
 def default_cell() -> Path:
