@@ -72,3 +72,17 @@ def test_cli_bad_shape_exits_2(tmp_path, text, line, fragment, command):
 def test_missing_file_exits_2(tmp_path):
     r = CliRunner().invoke(cli, ["solve", str(tmp_path / "nope.shape")])
     assert r.exit_code == 2 and "cannot read" in r.output
+
+
+def test_unreadable_paths_are_refused_by_the_loader(tmp_path):
+    """The loader reads through the bounded reader: devices, directories and huge files are named, not read."""
+    from somass.planner.shape import ShapeError, load_shape
+
+    big = tmp_path / "big.shape"
+    with open(big, "wb") as fh:
+        fh.truncate(1 << 30)
+    for path, fragment in [("/dev/zero", "character device"), (tmp_path, "directory"), (big, "too large"),
+                           (tmp_path / "nope.shape", "cannot read the file: no such file")]:
+        with pytest.raises(ShapeError) as ei:
+            load_shape(path)
+        assert fragment in str(ei.value) and str(ei.value).startswith(f"{path}:1:")
