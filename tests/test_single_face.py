@@ -23,10 +23,18 @@ def test_the_fit_finds_the_head_on_turn(alpha, elevation):
     assert turn == pytest.approx(alpha, abs=0.01) or (abs(alpha) < 8.0 and turn == 0.0)
 
 
-def test_a_span_already_near_head_on_is_left_alone():
-    """35° off, 45° down, the span is 91 % of head-on (over FACE_GOOD): the turn is not worth making."""
+def test_a_hand_nearly_head_on_is_left_alone():
+    """6° off: the turn is not worth making (within §4.4's ±15°)."""
     phis = (0.0, 30.0, -30.0)
-    assert _face_turn(phis, [_span(35.0, 45.0, f) for f in phis]) == 0.0
+    assert _face_turn(phis, [_span(6.0, 45.0, f) for f in phis]) == 0.0
+
+
+@pytest.mark.parametrize("alpha, elevation", [(35.0, 45.0), (72.0, 52.0), (-72.0, 50.0)])
+def test_a_span_that_is_most_of_head_on_is_still_turned(alpha, elevation):
+    """From 50° above a hand 72° off head-on shows 80 % of its span, but one fingertip stands in front of
+    the other in the picture (it hid b1's corner on the default cell, seed 13): the turn is made."""
+    phis = (0.0, 30.0, -30.0)
+    assert _face_turn(phis, [_span(alpha, elevation, f) for f in phis]) == pytest.approx(alpha, abs=0.01)
 
 
 def test_a_camera_side_on_wants_a_quarter_turn():

@@ -15,8 +15,7 @@ from somass.registry import ModuleFailure, behaviour
 
 FACE_TRIAL = 30.0       #: degrees: hand-face-camera's trial turns either way
 FACE_MAX = 90.0         #: degrees: the most it turns the hand (a quarter turn shows the fingers head-on from either side)
-FACE_GOOD = 0.8         #: no turn when the span is already this share of the head-on span
-FACE_MIN = 8.0          #: degrees: a smaller turn is not worth making
+FACE_MIN = 8.0          #: degrees: a smaller turn is not worth making (well inside §4.4's ±15° of head-on)
 FACE_FLAT = 0.1         #: the squared span varying less than this share over the trials says nothing of the turn
 TINY = 1e-9             #: guards the flatness test against a zero mean square span
 
@@ -36,6 +35,9 @@ def _span_or_zero(ctx) -> float:
     assumptions=("the hand is empty, still and in view", "the camera is within ±90° of head-on"),
     uses=("find-hand", "hand-rotate"),
     failures=("the fingertips are not seen at any of the trial turns",),
+    requires=("hand-empty", "camera-sees-hand"), ensures=("camera-sees-hand",),
+    knows=("threshold: trial turns of 0 and ±30° (then ±60°, 90°)",),
+    senses=("camera",), coupling="sense-once",
     section="beyond the thesis (§4.4 assumes the camera within ±15° of head-on; §4.8: the camera pans ±20°)",
     family=FAMILY, level="ground",
     returns="the turn made (degrees)",
@@ -96,7 +98,11 @@ def _face_turn(phis, spans) -> float:
         # seen from nearly overhead the span hardly changes, so the fit is noise; but the untouched hand
         # lost a fingertip (one behind the other: side-on): the trial furthest round shows them apart
         best = max((f for f, _ in seen), key=abs)
-    head_on = math.sqrt(max(c0 + amp, 0.0))
-    if abs(best) < FACE_MIN or spans[0] >= FACE_GOOD * max(head_on, max(spans)):
-        return 0.0             # already nearly head-on (or the view is steep and the span says little)
+    elif amp < FACE_FLAT * max(c0, TINY):
+        return 0.0             # the view is steep and the span says little of the turn
+    # No "the span is already most of the head-on span" shortcut: from 50° above, a hand 70° off head-on
+    # still shows 80 % of its span, but one fingertip stands in front of the other in the picture and
+    # hides the part's corner (default cell, seed 13, b1).
+    if abs(best) < FACE_MIN:
+        return 0.0             # already nearly head-on
     return max(-FACE_MAX, min(FACE_MAX, best))

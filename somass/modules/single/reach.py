@@ -25,7 +25,7 @@ def reach_run(ctx, p: Transform) -> ReachResult:
         hand.speed = SPEED
         ctx.call("head-follow-hand-to", p)
         view = ctx.call("find-part")
-        result = ctx.call("hand-approach", view)
+        result = ctx.call("hand-approach", view, p.yaw)
     finally:
         hand.speed = speed
     return replace(result, yaw=sv.nearest_yaw(result.yaw, p.yaw))
@@ -46,6 +46,13 @@ def reach_run(ctx, p: Transform) -> ReachResult:
               "find-part: low contrast",
               "find-fingertips: the fingertips are too small in the image",
               "hand-approach: the camera is near the horizontal"),
+    requires=("hand-empty", "part-near-nominal(p)"),
+    ensures=("part-at-nominal(p)", "hand-near(p)", "camera-aimed-at(p)", "camera-sees-hand", "T-valid"),
+    knows=("location: p, the part's nominal location", "location: the meeting place, in hand and in head coordinates",
+           "height: the approach plane h = 40 mm above the part's top", "speed: 10 mm/s, so the camera keeps up (§4.8)"),
+    senses=("camera", "z-force", "arm-position"),
+    coupling=("closed-loop", "each servo move of hand-move-above (3-5 moves, §4.7)",
+              "the fingertips are at the near point in the image and the far edge is felt"),
     section="§4.4-4.6, §7.3, appendix A",
     family=FAMILY,
 )

@@ -33,7 +33,9 @@ MIN_GAUGED_TURN = 1.0   #: degrees: a smaller commanded turn is too small to mea
 MIN_GAIN, MAX_GAIN = 0.33, 3.0  #: the measured turn per commanded degree is kept within these
 PARALLEL_TOL = 0.8      #: degrees: parallel enough to stop (figure 7-3's criterion)
 PARALLEL_LAST_TOL = 2.5  #: degrees: after MAX_ROTATIONS, parallel enough to go on
-MAX_TURN = 65.0         #: degrees: a larger total turn means the part is turned past ±45° or the edge is wrong
+#: degrees: a larger total turn means the servo is going round: the turn back from hand-face-camera's up to a
+#: quarter turn is at most 90° (an edge is a line); whether the edge is the part's is hand-approach's check
+MAX_TURN = 100.0
 MAX_ROTATION = 15.0     #: degrees: the largest single turn
 ROTATE_DAMPING = 0.8    #: the share of the measured misalignment each turn corrects
 MAX_ROTATIONS = 8       #: hand-rotate-to-parallel gives up after this many turns
@@ -48,6 +50,9 @@ MAX_ROTATIONS = 8       #: hand-rotate-to-parallel gives up after this many turn
     assumptions=("the camera does not move", "T is a fair first estimate (from the fingertip vector)"),
     uses=("hand-move-track",),
     failures=("did not converge in 10 moves",),
+    requires=("camera-sees-hand", "T-valid"), ensures=("T-valid",),
+    knows=("threshold: the fingertips are near dest within a few pixels",),
+    senses=("camera",), coupling=("closed-loop", "each move by T⁻¹v (equations 4.1-4.5)", "the fingertips' midpoint is near dest"),
     section="§4.4.1, §4.4.2, appendix A", family=FAMILY, level="ground",
     returns="the number of moves made",
 )
@@ -98,6 +103,9 @@ def hand_move_above(ctx, dest, servo: Servo) -> int:
     assumptions=("the hand is empty, above the part", "the camera does not move"),
     uses=("hand-rotate", "camera-track-tips", "find-hand"),
     failures=("not parallel after 8 rotations",),
+    requires=("hand-empty", "camera-sees-hand", "T-valid"),
+    knows=("threshold: parallel within a small angle",),
+    senses=("camera",), coupling=("closed-loop", "each small rotation, tracking the tips", "the fingertip line is parallel to the edge"),
     section="§4.4.2, §7.3, figure 7-3, appendix A", family=FAMILY, level="ground",
     returns="the rotation made in all (degrees)",
 )
@@ -118,7 +126,7 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
         dr_cmd = dr / gain
         if abs(total + dr) > MAX_TURN:
             raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
-                                                           "the part is turned further than ±45° or the edge is wrong")
+                                                           "the servo is going round")
         cmd = max(-MAX_ROTATION, min(MAX_ROTATION, ROTATE_DAMPING * dr_cmd))   # damped: the tip centroids jitter by a pixel as the tips turn
         last = (dr, cmd)
         ctx.call("hand-rotate", cmd)
