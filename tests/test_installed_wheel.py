@@ -55,6 +55,7 @@ def installed(tmp_path_factory):
     (work / "plans" / "cells").mkdir(parents=True)
     (work / "plans" / "cells" / "default.toml").write_text("decoy = [this is not a cell\n")
     (work / "plans" / "chair.txt").write_text("CALL no_such_module()\n")
+    (work / "plans" / "my.txt").write_text("CALL sinit()\n")
     return env / "bin" / "somass", work, env
 
 
@@ -87,6 +88,8 @@ def test_the_bundled_data_comes_from_the_installed_package(installed):
     (["render", "--cell", "reach", "-o", "r2.png"], 0, "wrote r2.png (512x512"),
     (["experiment", "reach-accuracy", "-n", "1"], None, "reach"),
     (["solve", "chiar", "--count"], 2, "did you mean 'chair'?"),
+    (["run", "plans/my.txt"], 0, "done: the plan ran without error"),     # the user's own plans/, named
+    (["check", "plans/chair.txt"], 1, "plans/chair.txt:1:"),               # a file named is that file
 ])
 def test_a_command_works_from_an_empty_folder(installed, args, code, words):
     r = somass(installed, *args)
