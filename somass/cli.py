@@ -73,11 +73,15 @@ def _fail_output(exc: OSError) -> None:
               help="Cell file or bundled cell name whose names seed the symbol table (default: the default cell).")
 @click.option("--json", "as_json", is_flag=True, help="Print the diagnostics as JSON.")
 @click.option("-q", "--quiet", is_flag=True, help="Print only problems.")
-def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bool) -> None:
+@click.option("--strict", is_flag=True, help="Make warnings (a call whose assumed world nothing establishes) errors.")
+def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bool, strict: bool) -> None:
     """Statically check plans before anything moves (the bundled plans when no PATH is given).
 
-    Exit 0 when every plan is clean, 1 when problems were found, 2 on bad usage.
+    Also walks each clean plan with the world its calls assume (thesis §7.2): a call whose
+    precondition nothing before it establishes is a warning.  Exit 0 when no plan has an
+    error (warnings alone leave it 0, unless --strict), 1 when problems were found, 2 on bad usage.
     """
+    import dataclasses
     import json
 
     from somass.lang.cellnames import load_cell_names
@@ -106,8 +110,10 @@ def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bo
         raise SystemExit(EXIT_BAD_INPUT)
     report, problems = [], 0
     for f in files:
-        diags = check_file(f, registry, names)
-        problems += len(diags)
+        diags = check_file(f, registry, names, world=True)
+        if strict:
+            diags = [dataclasses.replace(d, severity="error") for d in diags]
+        problems += sum(1 for d in diags if d.severity == "error")
         report.append({"path": str(f), "diagnostics": [d.as_dict() for d in diags]})
         if as_json:
             continue
@@ -118,8 +124,10 @@ def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bo
     if as_json:
         click.echo(json.dumps({"plans": report, "problems": problems}, indent=2))
     elif not quiet or problems:
-        bad = sum(1 for r in report if r["diagnostics"])
-        click.echo(f"{len(files)} plan(s) checked: {bad} with problems, {problems} problem(s) in all")
+        bad = sum(1 for r in report if any(d["severity"] == "error" for d in r["diagnostics"]))
+        warned = sum(1 for r in report for d in r["diagnostics"] if d["severity"] != "error")
+        click.echo(f"{len(files)} plan(s) checked: {bad} with problems, {problems} problem(s) in all"
+                   + (f", {warned} warning(s)" if warned else ""))
     raise SystemExit(EXIT_FAILED if problems else EXIT_OK)
 
 

@@ -23,6 +23,10 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Callable, Iterator
 
+from somass.analysis.coupling import Coupling, CouplingError, check_sensor
+from somass.analysis.facts import Fact, FactError, parse_fact
+from somass.analysis.prior import Prior, PriorError
+
 
 class Kind(str, Enum):
     """What a parameter holds."""
@@ -127,6 +131,14 @@ class ModuleSpec:
     family: str = ""
     level: str = "task"        #: "task" (called from plans) or "ground" (sensing/motion primitive)
     returns: str = ""          #: what a ground module returns to its caller, if anything
+    # What chapter 7's analysis reads (somass.analysis): the world facts of somass.analysis.facts the
+    # module assumes, establishes and leaves false, what it knows a priori, what it senses and how.
+    requires: tuple[str, ...] = ()   #: preconditions: facts some module before it must have established
+    ensures: tuple[str, ...] = ()    #: postconditions: facts it leaves true for the modules after it
+    breaks: tuple[str, ...] = ()     #: facts it leaves false (zput releases the part)
+    knows: tuple[Prior, ...] = ()    #: prior knowledge: predefined locations, heights, constants (§3.5)
+    senses: tuple[str, ...] = ()     #: the sensors it reads (somass.analysis.coupling.SENSORS)
+    coupling: Coupling | None = None  #: blind, sense once, closed loop (with rate and stop), perception
 
     @property
     def plan_name(self) -> str:
@@ -164,6 +176,36 @@ class ModuleSpec:
         for u in self.uses:
             if canonical(u) != u:
                 raise SpecError(f"{where}: uses {u!r}; write the catalogue spelling {canonical(u)!r}")
+        self._validate_analysis(where)
+
+    def _validate_analysis(self, where: str) -> None:
+        """The structured fields: facts from the vocabulary, known priors, sensors and coupling."""
+        for group, items in (("requires", self.requires), ("ensures", self.ensures), ("breaks", self.breaks),
+                             ("senses", self.senses)):
+            if not isinstance(items, tuple) or not all(isinstance(s, str) for s in items):
+                raise SpecError(f"{where}: {group} must be a tuple of strings")
+        try:
+            self.facts("requires"), self.facts("ensures"), self.facts("breaks")
+            for k in self.knows:
+                if not isinstance(k, Prior):
+                    raise PriorError(f"prior knowledge {k!r} is not a Prior")
+                k.validate()
+            for sensor in self.senses:
+                check_sensor(sensor)
+            if self.coupling is not None:
+                if not isinstance(self.coupling, Coupling):
+                    raise CouplingError(f"coupling {self.coupling!r} is not a Coupling")
+                self.coupling.validate()
+        except (FactError, PriorError, CouplingError) as exc:
+            raise SpecError(f"{where}: {exc}") from None
+
+    def facts(self, group: str) -> tuple[Fact, ...]:
+        """``requires``, ``ensures`` or ``breaks`` as :class:`~somass.analysis.facts.Fact` values."""
+        names = tuple(p.name for p in self.params)
+        try:
+            return tuple(parse_fact(t, names) for t in getattr(self, group))
+        except FactError as exc:
+            raise FactError(f"{group}: {exc}") from None
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -180,6 +222,12 @@ class ModuleSpec:
             "uses": list(self.uses),
             "failures": list(self.failures),
             "returns": self.returns,
+            "requires": list(self.requires),
+            "ensures": list(self.ensures),
+            "breaks": list(self.breaks),
+            "knows": [{"kind": k.kind, "what": k.what} for k in self.knows],
+            "senses": list(self.senses),
+            "coupling": self.coupling.as_dict() if self.coupling is not None else None,
         }
 
 
@@ -284,6 +332,12 @@ def behaviour(
     family: str = "",
     level: str = "task",
     returns: str = "",
+    requires: tuple[str, ...] = (),
+    ensures: tuple[str, ...] = (),
+    breaks: tuple[str, ...] = (),
+    knows: tuple[Prior | str, ...] = (),
+    senses: tuple[str, ...] = (),
+    coupling: Coupling | str | tuple[str, str, str] | None = None,
     registry: Registry | None = None,
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Declare a behavioural module: attach its validated specification to the implementation.
@@ -297,6 +351,10 @@ def behaviour(
     *args* follow ``params`` in order — values for ``in`` parameters,
     :class:`Ref` objects for ``out``/``inout`` ones.  A module calls another
     through ``ctx.call(name, *args)``, and only those in its ``uses``.
+
+    The analysis fields are plain data in a module file: *knows* entries as
+    ``"kind: what"`` (``"height: the safe height, 200 mm"``), *coupling* as a
+    kind (``"blind"``) or ``(kind, rate, stop)`` for a loop.
     """
 
     def deco(fn: Callable[..., Any]) -> Callable[..., Any]:
@@ -304,6 +362,8 @@ def behaviour(
             name=name, objective=objective, params=tuple(params), assumptions=tuple(assumptions),
             uses=tuple(uses), failures=tuple(failures), section=section,
             family=family or fn.__module__.rsplit(".", 1)[-1], level=level, returns=returns,
+            requires=tuple(requires), ensures=tuple(ensures), breaks=tuple(breaks),
+            knows=tuple(_prior(k, name) for k in knows), senses=tuple(senses), coupling=_coupling(coupling, name),
         )
         spec.validate()
         setattr(fn, SPEC_ATTR, spec)
@@ -312,6 +372,27 @@ def behaviour(
         return fn
 
     return deco
+
+
+def _prior(k: Prior | str, name: str) -> Prior:
+    """``"kind: what"`` as a :class:`Prior` (a Prior passes through)."""
+    if isinstance(k, Prior):
+        return k
+    kind, sep, what = k.partition(":") if isinstance(k, str) else ("", "", "")
+    if not sep:
+        raise SpecError(f"module spec {name!r}: prior knowledge {k!r} is not written 'kind: what'")
+    return Prior(kind.strip(), what.strip())
+
+
+def _coupling(c: Coupling | str | tuple[str, str, str] | None, name: str) -> Coupling | None:
+    """A kind, or ``(kind, rate, stop)``, as a :class:`Coupling` (None and a Coupling pass through)."""
+    if c is None or isinstance(c, Coupling):
+        return c
+    if isinstance(c, str):
+        return Coupling(c)
+    if isinstance(c, tuple) and len(c) == 3 and all(isinstance(x, str) for x in c):
+        return Coupling(*c)
+    raise SpecError(f"module spec {name!r}: coupling {c!r} is not a kind or (kind, rate, stop)")
 
 
 def declared_in(module: Any) -> list[tuple[ModuleSpec, Callable[..., Any]]]:

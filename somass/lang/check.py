@@ -339,23 +339,32 @@ class Checker:
 
 
 def check_program(program: ast.Program, lines: list[str], registry: Registry | None = None,
-                  names: CellNames | Mapping[str, Kind] | None = None) -> list[Diagnostic]:
-    """Semantic diagnostics of a parsed plan (empty when it is clean)."""
+                  names: CellNames | Mapping[str, Kind] | None = None, world: bool = False) -> list[Diagnostic]:
+    """Semantic diagnostics of a parsed plan (empty when it is clean).
+
+    With *world*, a clean plan is also walked for the world its calls assume
+    (:mod:`somass.lang.world_check`): its unmet preconditions are warnings.
+    """
     registry = registry if registry is not None else default_registry()
     if names is None:
         names = load_cell_names(default_cell_path())
     kinds = names.kinds() if isinstance(names, CellNames) else dict(names)
-    return Checker(program, registry, kinds, lines).run()
+    diags = Checker(program, registry, kinds, lines).run()
+    if world and not diags:
+        from somass.lang.world_check import world_diagnostics
+
+        diags = world_diagnostics(program, lines, registry)
+    return diags
 
 
 def check_text(text: str, path: str = "<plan>", registry: Registry | None = None,
-               names: CellNames | Mapping[str, Kind] | None = None) -> list[Diagnostic]:
+               names: CellNames | Mapping[str, Kind] | None = None, world: bool = False) -> list[Diagnostic]:
     """Every diagnostic of a plan given as text: syntax first; semantics when the syntax is clean."""
     try:
         program = parse(text, path)
     except PlanError as e:
         return list(e.diagnostics)
-    return check_program(program, split_lines(text), registry, names)
+    return check_program(program, split_lines(text), registry, names, world)
 
 
 def check_bytes(data: bytes, path: str = "<plan>", registry: Registry | None = None,
@@ -368,13 +377,13 @@ def check_bytes(data: bytes, path: str = "<plan>", registry: Registry | None = N
 
 
 def check_file(path: str | Path, registry: Registry | None = None,
-               names: CellNames | Mapping[str, Kind] | None = None) -> list[Diagnostic]:
+               names: CellNames | Mapping[str, Kind] | None = None, world: bool = False) -> list[Diagnostic]:
     """Every diagnostic of a plan file (unreadable, binary, too large and empty files included)."""
     try:
         text = read_plan(path)
     except PlanError as e:
         return list(e.diagnostics)
-    return check_text(text, str(path), registry, names)
+    return check_text(text, str(path), registry, names, world)
 
 
 def load_checked(path: str | Path, registry: Registry | None = None,

@@ -48,6 +48,7 @@ def _camera(ctx, module: str):
     params=(param("window", "value", doc=_WINDOW), param("colour", "value", doc="True for a BGR frame (the marker needs colour)")),
     assumptions=("the cell has a camera",),
     failures=("the cell has no camera",),
+    senses=("camera",), coupling="perception",
     section="§8.1, §8.7, figure 7-4", family=_FAMILY, level="ground",
     returns="the picture: uint8 H×W (grey) or H×W×3 (BGR)",
 )
@@ -62,6 +63,7 @@ def take_picture(ctx, window=None, colour=False) -> np.ndarray:
     params=(param("a", "value", doc=_IMAGE), param("b", "value", doc=_IMAGE)),
     assumptions=("both pictures come from the same camera, unmoved, with the same size",),
     failures=("the pictures differ in size",),
+    senses=(), coupling="perception",
     section="§4.6, figure 7-4", family=_FAMILY, level="ground",
     returns="uint8 H×W |a − b|",
 )
@@ -80,6 +82,7 @@ def subtract_pictures(ctx, a, b) -> np.ndarray:
             param("min_area", "value", doc="pixels: the smallest moving blob (default 20)")),
     assumptions=("nothing moves in view except the hand", "the camera did not move between the pictures"),
     failures=("the pictures differ in size",),
+    knows=("threshold: 30 grey levels of difference, blobs of 20 pixels",), senses=(), coupling="perception",
     section="§4.5, §7.3", family=_FAMILY, level="ground",
     returns="a somass.vision.motion.Motion (centroid, area, bbox, blobs), or None if nothing moved",
 )
@@ -97,6 +100,7 @@ def find_moving(ctx, a, b, window=None, level=MOTION_LEVEL, min_area=MOTION_MIN_
     params=(param("image", "value", doc=_IMAGE), param("window", "value", doc=_WINDOW)),
     assumptions=("the parts are brighter than the black cloth", "the background is the highest peak of the histogram"),
     failures=("the window does not overlap the picture",),
+    knows=("threshold: the thesis's histogram threshold (§8.2)",), senses=(), coupling="perception",
     section="§8.2–§8.5, figure 7-4", family=_FAMILY, level="ground",
     returns="a somass.vision.pipeline.Scene: threshold and objects (Outline), largest first",
 )
@@ -122,6 +126,7 @@ def _largest(ctx, module: str, image, window, n: int) -> tuple[Outline, ...]:
     assumptions=("two blocks are in view and do not overlap in the picture",),
     uses=("get-blocks",),
     failures=("fewer than two objects seen",),
+    senses=(), coupling="perception",
     section="§7.5, figure 7-4", family=_FAMILY, level="ground",
     returns="a tuple of two Outline, larger first",
 )
@@ -136,6 +141,7 @@ def get_two_blocks(ctx, image, window=None):
     assumptions=("three blocks are in view and do not overlap in the picture",),
     uses=("get-blocks",),
     failures=("fewer than three objects seen",),
+    senses=(), coupling="perception",
     section="§7.4, figure 7-4", family=_FAMILY, level="ground",
     returns="a tuple of three Outline, largest first",
 )
@@ -163,6 +169,7 @@ def vertical_edges(objects, tolerance_deg: float = VERTICAL_TOL):
     assumptions=("the camera is nearly level, so vertical edges of the blocks look vertical",),
     uses=("get-blocks",),
     failures=("no vertical edge seen",),
+    knows=("threshold: 20° from the image vertical",), senses=(), coupling="perception",
     section="§7.5, figure 7-4", family=_FAMILY, level="ground",
     returns="a list of somass.vision.corners.Edge, longest first",
 )

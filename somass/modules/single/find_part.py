@@ -63,6 +63,9 @@ MAX_TILT = 80.0
                  "other parts in the picture", "the part stands out from the dark table"),
     uses=HAND_PICTURE_USES + ("find-hand-marker",),
     failures=("no good edge below the hand in 3 tries", "low contrast: the part does not stand out from the table"),
+    requires=("hand-empty", "hand-above(part)", "camera-aimed-at(part)"),
+    knows=("size: the window below the hand, from the fingertips' span", "threshold: 3 tries for a good edge"),
+    senses=("camera",), coupling="sense-once",
     section="§4.3, §4.6, §4.8, §7.3, appendix A", family=FAMILY, level="ground",
     returns="PartView (top corner, the chosen edge and the other edge at the corner)",
 )

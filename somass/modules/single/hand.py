@@ -37,6 +37,8 @@ TIP_WINDOW = 3
     params=(),
     assumptions=("the marker is in view and is the only saturated patch of its colour",),
     failures=("no hand marker in view",),
+    requires=("camera-sees-hand",),
+    knows=("threshold: the marker's colour (green) and blob size",), senses=("camera",), coupling="perception",
     section="§4.5, §7.3, appendix A", family=FAMILY, level="ground",
     returns="(x, y) image centroid of the marker",
 )
@@ -65,6 +67,7 @@ def _around(blob, grey_image):
             param("image", "value", doc="the picture with the fingers open")),
     assumptions=("only the fingers changed between the two pictures", "the fingertips are white"),
     failures=("fewer than two fingertips found", "the fingertips are too small in the image"),
+    knows=("size: the fingertips' white blobs",), senses=(), coupling="perception",
     section="§4.6, appendix A", family=FAMILY, level="ground",
     returns="Tips (left, right blobs)",
 )
@@ -99,6 +102,8 @@ HAND_PICTURE_USES = ("find-fingertips", "subtract-pictures", "take-picture")
     assumptions=("the hand is empty and still, in view", "nothing else moves meanwhile"),
     uses=HAND_PICTURE_USES,
     failures=("fewer than two fingertips found", "the fingertips are too small in the image"),
+    requires=("hand-empty", "camera-sees-hand"),
+    knows=("size: the fingertips' blobs",), senses=("camera",), coupling="sense-once",
     section="§4.6, §7.3, appendix A", family=FAMILY, level="ground",
     returns="Tips, with the fingers open",
 )

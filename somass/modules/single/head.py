@@ -39,6 +39,9 @@ def rotate_towards(ctx, error: np.ndarray, gain: float = HEAD_GAIN) -> None:
                  "the hand does not move too fast to track (10 mm/s)"),
     uses=("find-moving", "head-rotate"),
     failures=("lost the moving hand",),
+    requires=("camera-sees-hand",), ensures=("camera-sees-hand",), breaks=("T-valid",),
+    knows=("gain: the head's empirical pixels per degree of pan and tilt (§7.3)",),
+    senses=("camera",), coupling=("closed-loop", "each frame (look and move, proportional)", "the hand stops moving"),
     section="§4.5, §7.3, figure 7-1", family=FAMILY, level="ground",
 )
 def head_follow(ctx) -> int:
@@ -75,6 +78,9 @@ def head_follow(ctx) -> int:
     assumptions=("the hand marker is in view", "the hand is still"),
     uses=("find-hand-marker", "head-rotate"),
     failures=("no hand marker in view", "the marker did not settle at the reference point"),
+    requires=("camera-sees-hand",), ensures=("camera-aimed-at(part)", "camera-sees-hand"), breaks=("T-valid",),
+    knows=("location: the reference point high in the view (figure 7-2)", "gain: pixels per degree of pan and tilt"),
+    senses=("camera",), coupling=("closed-loop", "each frame (look and move)", "the marker is at the reference point"),
     section="§4.5, §7.3, figure 7-2", family=FAMILY, level="ground",
 )
 def head_look_down(ctx) -> np.ndarray:
@@ -97,6 +103,13 @@ def head_look_down(ctx) -> np.ndarray:
     assumptions=("the camera sees the hand at the start (meeting)",),
     uses=("find-hand-marker", "hand-move-to", "head-follow", "head-look-down", "head-find-view", "hand-face-camera"),
     failures=("lost the moving hand", "no hand marker in view", "head-find-view: the view is still too steep"),
+    requires=("camera-sees-hand",),
+    ensures=("hand-above(p)", "camera-aimed-at(p)", "camera-sees-hand"), breaks=("T-valid",),
+    knows=("location: p, the part's nominal location", "height: the hand stops 2h above the part's top",
+           "speed: 10 mm/s, slow enough for head-follow"),
+    senses=("camera",),
+    coupling=("closed-loop", "each frame while the hand moves (head-follow), then head-look-down's look-and-move",
+              "the hand stops and the marker is at head-look-down's reference point"),
     section="§4.5, §7.3, appendix A", family=FAMILY,
 )
 def head_follow_hand_to(ctx, p: Transform) -> None:

@@ -20,6 +20,9 @@ from somass.registry import ModuleFailure, behaviour
     assumptions=("the meeting place is known to both robots in their own frames (§4.8)",),
     uses=("hand-move-to", "head-move-to", "find-hand-marker", "find-hand"),
     failures=("the camera cannot see the hand marker", "find-fingertips: the fingertips are too small in the image"),
+    requires=("hand-empty",), ensures=("camera-sees-hand",), breaks=("T-valid",),
+    knows=("location: the meeting place in hand coordinates", "location: the meeting place in head coordinates"),
+    senses=("camera",), coupling="blind",
     section="§4.8, §7.3, appendix A", family=FAMILY, level="ground",
 )
 def meeting(ctx) -> np.ndarray:

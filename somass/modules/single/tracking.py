@@ -54,6 +54,8 @@ def _track_once(cam, tips: Tips, threshold: int) -> Tips | None:
             param("threshold", "value", doc="the fingertip threshold found once at the start (§8.7)")),
     assumptions=("the hand moves slowly enough for the windows (10 mm/s, §4.8)", "the camera does not move"),
     failures=("lost track of the fingertips",),
+    knows=("size: small windows round each fingertip", "threshold: the fingertip threshold found at the start"),
+    senses=("camera",), coupling="perception",
     section="§4.6, §7.3, appendix A", family=FAMILY, level="ground",
     returns="Tips where the hand stopped, or None when the track is lost",
 )
@@ -104,6 +106,8 @@ def settle_tips(ctx, servo: Servo) -> None:
     assumptions=("the camera does not move", "the fingertips are in view"),
     uses=("hand-move-track-improve",),
     failures=("lost track of the fingertips and could not find the hand again",),
+    requires=("camera-sees-hand",),
+    senses=("camera",), coupling=("tracking", "each frame while the hand moves", "the move ends"),
     section="§7.3, §7.6, appendix A", family=FAMILY, level="ground",
     returns="Tips where the hand stopped",
 )
@@ -120,6 +124,9 @@ def hand_move_track(ctx, m, servo: Servo) -> Tips:
     assumptions=("the camera does not move", "the hand is empty (find-hand closes the fingers)"),
     uses=("camera-track-tips", "find-hand", "hand-stop"),
     failures=("lost track of the fingertips 3 times in one move",),
+    requires=("camera-sees-hand", "hand-empty"),
+    senses=("camera",), coupling=("tracking", "each frame while the hand moves; find-hand when the track is lost",
+                                 "the move ends"),
     section="§7.6", family=FAMILY, level="ground",
     returns="Tips where the hand stopped",
 )
