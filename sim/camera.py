@@ -105,9 +105,21 @@ class PinholeCamera:
         return replace(self, pose=pose)
 
     def window(self, x: int, y: int, w: int, h: int) -> "PinholeCamera":
-        """The camera that sees only the window (x, y, w, h) of this one's image (a shifted principal point)."""
+        """The camera that sees only the window (x, y, w, h) of this one's image (a shifted principal point).
+
+        It shares this camera's pose and so its world-to-camera transform:
+        computing that again (an inverse and a Rodrigues) would cost more than
+        rendering a small window.
+        """
         cx, cy = self.centre
-        return PinholeCamera(self.pose, self.focal, (int(w), int(h)), (cx - x, cy - y))
+        w, h = int(w), int(h)
+        if w <= 0 or h <= 0:
+            raise ValueError(f"a camera needs a positive size and focal length, not {(w, h)}, {self.focal}")
+        cam = object.__new__(PinholeCamera)
+        for name, value in (("pose", self.pose), ("focal", self.focal), ("size", (w, h)), ("centre", (cx - x, cy - y)),
+                            ("_rvec", self._rvec), ("_tvec", self._tvec), ("_w2c", self._w2c)):
+            object.__setattr__(cam, name, value)
+        return cam
 
     # --- geometry -----------------------------------------------------------
     def to_camera(self, points) -> np.ndarray:

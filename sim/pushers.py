@@ -42,6 +42,8 @@ class _Pusher:
     speed: float = 0.0        #: mm/s it moved at in the last step
     gap: float = math.inf     #: mm to the nearest part sharing its level
     close: tuple = ()         #: the parts within reach of it at the last step
+    mask: int = 0             #: the contact levels its shape's filter is set to (kept here: pymunk's getter is slow)
+    placed: tuple | None = None  #: (x, y, angle) it was put at and still is (None while velocity-driven)
 
 
 def _finger_extents(hg: HandGeometry, pitch: float, jaw_width: float) -> list[tuple[float, ...]]:
@@ -179,26 +181,39 @@ class Pushers:
     def _drive(self, p: _Pusher, x: float, y: float, ang: float, lo: float, hi: float, on: bool, dt: float) -> bool:
         mask = levels_mask(lo, hi, self.physics.level) if on else 0
         p.lo, p.hi = lo, hi
-        if p.shape.filter.mask != mask:
+        if p.mask != mask:
             p.shape.filter = pymunk.ShapeFilter(categories=mask, mask=mask)
+            p.mask = mask
         b = p.body
-        pos = b.position
-        da = (ang - b.angle + math.pi) % (2 * math.pi) - math.pi
+        # A kinematic body put somewhere with no velocity stays exactly there (pymunk adds 0·dt), so
+        # while it is only put, where it was put is where it is, and putting it there again is nothing:
+        # the pymunk calls are skipped, not the state changed.
+        if p.placed is not None:
+            px, py, pa = p.placed
+        else:
+            pos = b.position
+            px, py, pa = pos.x, pos.y, b.angle
+        da = (ang - pa + math.pi) % (2 * math.pi) - math.pi
         if dt > 0:
-            p.speed = (math.hypot(x - pos.x, y - pos.y) + abs(da) * max(p.dims) / 2) / dt
+            p.speed = (math.hypot(x - px, y - py) + abs(da) * max(p.dims) / 2) / dt
         p.gap = self._gap(x, y, ang, p.dims, mask) if mask else math.inf
         p.close = tuple(self._close) if mask else ()
         p.active = dt > 0 and p.gap < CONTACT_MARGIN + p.speed * dt
         if p.active:
             self._awake.update(p.close)
             self._moved.update(p.close)
-            b.velocity = ((x - pos.x) / dt, (y - pos.y) / dt)
+            b.velocity = ((x - px) / dt, (y - py) / dt)
             b.angular_velocity = da / dt
+            p.placed = None
         else:
-            b.position = (x, y)
-            b.angle = ang
-            b.velocity = (0.0, 0.0)
-            b.angular_velocity = 0.0
+            if p.placed is None or (px, py) != (x, y):
+                b.position = (x, y)
+            if p.placed is None or pa != ang:
+                b.angle = ang
+            if p.placed is None:
+                b.velocity = (0.0, 0.0)
+                b.angular_velocity = 0.0
+            p.placed = (x, y, ang)
         return p.active
 
     def _gap(self, x: float, y: float, ang: float, dims: tuple[float, float], mask: int) -> float:

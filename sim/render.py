@@ -63,6 +63,16 @@ _FACE_SIGN = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
 _SHIFT = 4                    # fixed-point bits for sub-pixel polygon vertices
 _CONTACT = 1.0                # mm: a face this close against another box is hidden by it
 _ONE = float(1 << _SHIFT)
+#: entries a renderer's small caches hold before they are emptied (a scene has a handful of make-ups)
+_CACHE_LIMIT = 64
+#: the cloth's lighting is computed on this many rays a side and interpolated (it varies slowly)
+_CLOTH_GRID = 17
+_UP = np.tile([0.0, 0.0, 1.0], (_CLOTH_GRID * _CLOTH_GRID, 1))   # the table's normal at every sample
+_UP.setflags(write=False)
+#: mm: slack on the pressed-face bound, far above rounding, far below a box
+_SLACK = 1e-3
+#: mm: boxes whose half-diagonal is above this get the tight pressed-face bound (see _pressing_candidates)
+_TINY = 2.0 * _CONTACT
 _MATERIAL_INDEX = {m: i for i, m in enumerate(ALBEDO)}
 _WOOD = _MATERIAL_INDEX["wood"]
 _ALBEDO_BGR = np.array(list(ALBEDO.values()), dtype=float)
@@ -177,6 +187,9 @@ class Renderer:
         self._radiance: dict[int, np.ndarray] = {}
         self._bg: dict[tuple[int, int], np.ndarray] = {}
         self._tones: dict[str, float] = {}
+        self._ray_cache: dict[tuple, np.ndarray] = {}
+        self._cloth_buf: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._mat_cache: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         cloth_shadow = np.array(CLOTH, dtype=float) * lamp.ambient
         self._shadow_albedo = {1: np.array([grey(cloth_shadow)]), 3: cloth_shadow}
         #: the automatic gain's state (None until the first frame)
@@ -193,6 +206,23 @@ class Renderer:
             t = 1.0 + self.sensor.tone * (2.0 * u - 1.0)
             self._tones[owner] = t
         return t
+
+    def _materials(self, solids) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each solid's material index, whether it is wood, and its wood tone (1 for anything else).
+
+        Cached per list of (material, owner): the scene's make-up changes far
+        more rarely than its poses.
+        """
+        key = tuple((s.material, s.owner) for s in solids)
+        got = self._mat_cache.get(key)
+        if got is None:
+            mat = np.array([_MATERIAL_INDEX[m] for m, _ in key])
+            is_wood = mat == _WOOD
+            tone = np.array([self._tone(o) if w else 1.0 for (_, o), w in zip(key, is_wood)])
+            if len(self._mat_cache) > _CACHE_LIMIT:
+                self._mat_cache.clear()
+            got = self._mat_cache[key] = (mat, is_wood, tone)
+        return got
 
     def _background(self, camera: PinholeCamera, channels: int, step: int) -> np.ndarray:
         """The lit, vignetted cloth as this camera sees it (full frame) at gain ``step·GAIN_STEP``.
@@ -213,24 +243,60 @@ class Renderer:
             bg = self._bg[(channels, step)] = cv2.convertScaleAbs(rad, alpha=step * self.GAIN_STEP)
         return bg
 
+    def _rays(self, camera: PinholeCamera) -> np.ndarray:
+        """The camera-frame rays through the cloth's sample grid (_CLOTH_GRID² × 3), per focal length and centre."""
+        key = (camera.focal, camera.centre)
+        rays = self._ray_cache.get(key)
+        if rays is None:
+            w, h = self.size
+            n = _CLOTH_GRID
+            us, vs = np.meshgrid(np.linspace(0, w - 1, n), np.linspace(0, h - 1, n))
+            cx, cy = camera.centre
+            rays = np.stack([(us - cx) / camera.focal, (vs - cy) / camera.focal, np.ones_like(us)], -1).reshape(-1, 3)
+            if len(self._ray_cache) > _CACHE_LIMIT:
+                self._ray_cache.clear()
+            self._ray_cache[key] = rays
+        return rays
+
     def _cloth(self, camera: PinholeCamera, channels: int) -> np.ndarray:
-        w, h = self.size
-        n = 17
-        us, vs = np.meshgrid(np.linspace(0, w - 1, n), np.linspace(0, h - 1, n))
-        cx, cy = camera.centre
-        d = np.stack([(us - cx) / camera.focal, (vs - cy) / camera.focal, np.ones_like(us)], -1).reshape(-1, 3)
-        d = d @ camera.pose.matrix[:3, :3].T
+        """The cloth's radiance, vignetted, with its weave (float32, full frame): lit on a coarse grid of rays."""
+        n = _CLOTH_GRID
+        d = self._rays(camera) @ camera.pose.matrix[:3, :3].T
         c = camera.position
         with np.errstate(divide="ignore", invalid="ignore"):
             t = -c[2] / d[:, 2]
         hit = (d[:, 2] < -1e-9) & (t > 0)
         pts = c + np.where(hit, t, 0.0)[:, None] * d
-        up = np.tile([0.0, 0.0, 1.0], (len(pts), 1))
-        lit = np.where(hit, self.lamp.light(pts, up), 1.0).reshape(n, n).astype(np.float32)
-        wall = (~hit).reshape(n, n)
+        lit = np.where(hit, self.lamp.light(pts, _UP[: len(pts)]), 1.0).reshape(n, n).astype(np.float32)
+        return self._shade_cloth(lit, (~hit).reshape(n, n), channels)
+
+    def _shade_cloth(self, lit: np.ndarray, wall: np.ndarray, channels: int, general: bool = False) -> np.ndarray:
+        """The cloth's picture from its lighting *lit* and where rays miss the table (*wall*) on the sample grid.
+
+        *general* takes the general expression even when no ray misses (for
+        the test that the short way gives the same bits).
+        """
+        w, h = self.size
+        vig = self._vig
+        if not wall.any() and not general:
+            # the table fills the view (the usual case): the expressions below with wall = 0, term
+            # for term in float32 (1 - 0 = 1, x·1 = x, x + 0 = x), so the same bits for a third of the
+            # work, in buffers kept from the last pose (a moving camera makes a new cloth every frame)
+            buf = self._cloth_buf.get(channels)
+            if buf is None:
+                buf = self._cloth_buf[channels] = (np.empty((channels + 1, h, w), np.float32),
+                                                   np.empty((h, w, channels), np.float32))
+            planes, merged = buf
+            lit = cv2.resize(lit, (w, h), dst=planes[channels], interpolation=cv2.INTER_LINEAR)
+            for k, a in enumerate([grey(CLOTH)] if channels == 1 else CLOTH):
+                plane = np.multiply(lit, np.float32(a), out=planes[k])
+                plane += self._weave
+                plane *= vig
+            if channels == 1:
+                return planes[0]
+            return cv2.merge(list(planes[:3]), dst=merged)
         lit = cv2.resize(lit, (w, h), interpolation=cv2.INTER_LINEAR)
         wall = cv2.resize(wall.astype(np.float32), (w, h), interpolation=cv2.INTER_LINEAR)
-        vig = self._vig
         if channels == 1:
             return ((1.0 - wall) * grey(CLOTH) * lit + wall * grey(WALL) + self._weave) * vig
         planes = [((1.0 - wall) * CLOTH[k] * lit + wall * WALL[k] + self._weave) * vig for k in range(3)]
@@ -320,6 +386,29 @@ class Renderer:
         v = np.clip(np.rint(c[:, 1]).astype(np.int64) + y0, 0, h - 1)
         return self._vig[v, u]
 
+    @staticmethod
+    def _pressing_candidates(vfc: np.ndarray, vi: np.ndarray, ctr: np.ndarray, half: np.ndarray):
+        """The (face, box) pairs, as index arrays, that the pressed-face test must look at.
+
+        A face of box i is pressed against box j when its corners, pushed
+        ``_CONTACT`` out, all lie in j grown by ``_CONTACT / 2``; then the face
+        centre lies within ``|half_j + _CONTACT / 2| + _CONTACT`` of j's centre
+        (convexity and the triangle inequality), which rules out all but the
+        touching neighbours before the exact test.  That bound is tighter than
+        the bounding-sphere overlap for every box more than ``2 * _CONTACT``
+        across (all the world's boxes), so the faces dropped are the same; a
+        scene with a smaller box takes the bounding spheres.
+        """
+        reach = np.linalg.norm(half, axis=1)
+        d2 = (vfc ** 2).sum(1)[:, None] + (ctr ** 2).sum(1)[None, :] - 2.0 * vfc @ ctr.T            # m,n
+        if reach.min() > _TINY:
+            bound = np.linalg.norm(half + _CONTACT / 2, axis=1) + (_CONTACT + _SLACK)
+            near = d2 < (bound * bound)[None, :]
+        else:
+            near = d2 < (reach[vi][:, None] + reach[None, :]) ** 2
+        near[np.arange(len(vi)), vi] = False
+        return np.nonzero(near)
+
     def _draw(self, cam: PinholeCamera, solids, img: np.ndarray, mask: np.ndarray, ch: int,
               gain: float, x0: int, y0: int):
         """Shadows, then faces far to near; returns the bounding box (x0, y0, x1, y1) of the wood drawn, or None."""
@@ -361,12 +450,7 @@ class Renderer:
             return None
         # drop faces pressed against another box (inside a part, a fingertip under its finger, a part
         # on the table): every corner, pushed 1 mm out along the normal, lies inside that other box
-        vfc = fc[vi, vf]
-        reach = np.linalg.norm(half, axis=1)
-        d2 = (vfc ** 2).sum(1)[:, None] + (ctr ** 2).sum(1)[None, :] - 2.0 * vfc @ ctr.T                 # m,n
-        near = d2 < (reach[vi][:, None] + reach[None, :]) ** 2
-        near[np.arange(len(vi)), vi] = False
-        r, c = np.nonzero(near)
+        r, c = self._pressing_candidates(fc[vi, vf], vi, ctr, half)
         if len(r):
             pushed = corners[vi[r][:, None], _FACES[vf[r]]] + normals[vi[r], vf[r]][:, None, :] * _CONTACT   # p,4,3
             local = np.matmul(pushed - ctr[c][:, None, :], rot[c])                                        # p,4,3
@@ -385,9 +469,7 @@ class Renderer:
             return None
         self.faces_drawn = len(vi)
         light = lamp.light(fc[vi, vf], normals[vi, vf]) * gain * self._vignette_at(polys, x0, y0)
-        mat = np.array([_MATERIAL_INDEX[s.material] for s in solids])
-        is_wood = mat == _WOOD
-        tone = np.array([self._tone(s.owner) if w else 1.0 for s, w in zip(solids, is_wood)])
+        mat, is_wood, tone = self._materials(solids)
         albedo = (_ALBEDO_GREY if ch == 1 else _ALBEDO_BGR)[mat[vi]]
         cols = (albedo * (light * tone[vi])[:, None]).tolist()
         woods = is_wood[vi]

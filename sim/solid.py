@@ -9,6 +9,7 @@ the camera robot when in view.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -38,3 +39,32 @@ class Solid:
         local = _SIGNS * half
         m = self.pose.matrix
         return local @ m[:3, :3].T + m[:3, 3]
+
+
+#: How many parts' cube lists :class:`CubeSolids` remembers before it starts again (a cell has a few dozen).
+CUBE_CACHE = 256
+
+
+class CubeSolids:
+    """The wood cubes of parts as solids, remembered per part and pose.
+
+    A camera grabs thousands of frames while most parts lie still; making
+    their cubes' poses afresh each frame was a fifth of the rendering cost.
+    The cached solids are the very ones the first call made (a solid is
+    immutable), so a frame is the same to the bit.
+    """
+
+    def __init__(self) -> None:
+        self._cache: dict[tuple, list[Solid]] = {}
+
+    def of(self, owner: str, base: Transform, cells: Sequence[tuple[int, int, int]], cube: float) -> list[Solid]:
+        """The solids of the cubes *cells* (cube units) of a part *owner* at *base*, each *cube* mm on a side."""
+        key = (owner, base.matrix.tobytes(), tuple(cells), float(cube))
+        got = self._cache.get(key)
+        if got is None:
+            if len(self._cache) >= CUBE_CACHE:
+                self._cache.clear()
+            s = cube
+            got = self._cache[key] = [Solid(base @ Transform.trans(s * i, s * j, s * k), (s, s, s), "wood", owner)
+                                      for (i, j, k) in cells]
+        return got

@@ -41,7 +41,7 @@ from sim.jaw import Jaw
 from sim.part import Part
 from sim.pushers import Pushers
 from sim.settle import Settling
-from sim.solid import Solid
+from sim.solid import CubeSolids, Solid
 from somass.geometry import Transform
 
 __all__ = ["Actor", "Event", "World", "levels_mask"]   # Event and levels_mask: where callers have always found them
@@ -63,6 +63,7 @@ class World(Pushers, Jaw, Settling, Bodies):
 
     def __post_init__(self) -> None:
         self.events: list[Event] = []
+        self._cube_solids = CubeSolids()
         self.actors: list[Actor] = []
         self._t = 0.0      # physics time reached
         self._req = 0.0    # time asked for
@@ -133,10 +134,7 @@ class World(Pushers, Jaw, Settling, Bodies):
         out: list[Solid] = []
         for name in sorted(self.parts):
             p = self.parts[name]
-            s = p.cube
-            base = self.part_pose(name)
-            for (i, j, k) in p.cells:
-                out.append(Solid(base @ Transform.trans(s * i, s * j, s * k), (s, s, s), "wood", name))
+            out.extend(self._cube_solids.of(name, self.part_pose(name), p.cells, p.cube))
         hg = self.hand_geometry
         top = hg.finger_length - hg.tip_length / 2
         out.append(Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] / 2), hg.palm, "hand", "hand"))

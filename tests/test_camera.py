@@ -131,3 +131,22 @@ def test_the_renderers_fast_projection_is_the_same_pinhole():
     a, b = cam.project(pts), cam.project_fast(pts)
     assert np.array_equal(np.isnan(a), np.isnan(b)) and np.isnan(b[-1]).all()
     assert np.allclose(a[:-1], b[:-1], atol=1e-9)
+
+
+@pytest.mark.parametrize("window", [(0, 0, 512, 512), (100, 60, 128, 96), (500, 500, 12, 12)])
+def test_a_window_camera_is_the_camera_made_afresh(window):
+    """The window shares its parent's world-to-camera transform: the same bits as one built from the pose."""
+    cam = PinholeCamera(aimed((0.0, 300.0, 0.0), 700.0, 20.0, 40.0), 900.0, (512, 512))
+    x, y, w, h = window
+    win, fresh = cam.window(*window), PinholeCamera(cam.pose, cam.focal, (w, h), (cam.centre[0] - x, cam.centre[1] - y))
+    assert (win.size, win.centre, win.focal) == (fresh.size, fresh.centre, fresh.focal)
+    for name in ("_rvec", "_tvec", "_w2c"):
+        assert np.array_equal(getattr(win, name), getattr(fresh, name))
+    pts = np.array([[0.0, 300.0, 0.0], [25.0, 310.0, 30.0], [-40.0, 250.0, 5.0]])
+    assert np.array_equal(win.project_fast(pts), fresh.project_fast(pts))
+
+
+@pytest.mark.parametrize("size", [(0, 10), (10, 0), (-5, 5)])
+def test_an_empty_window_camera_is_refused(size):
+    with pytest.raises(ValueError, match="positive size"):
+        LEVEL.window(0, 0, *size)

@@ -235,3 +235,90 @@ def test_a_face_pressed_against_another_box_is_hidden():
         assert img[v, u] < 60
     u, v = np.rint(cam.project([(-10.0, 0.0, 8.0)])[0]).astype(int)       # on the tip
     assert img[v, u] > 120
+
+
+# --- the short ways give the same bits (a run with the same seed is the same run) -------------------
+@pytest.mark.parametrize("channels", [1, 3])
+def test_the_cloth_without_wall_is_the_general_expression_to_the_bit(channels):
+    r = renderer()
+    lit = np.random.default_rng(3).uniform(0.3, 1.0, (17, 17)).astype(np.float32)
+    wall = np.zeros((17, 17), bool)
+    fast = r._shade_cloth(lit, wall, channels).copy()
+    general = r._shade_cloth(lit, wall, channels, general=True)
+    assert fast.dtype == general.dtype == np.float32 and fast.shape == general.shape
+    assert np.array_equal(fast, general)
+
+
+def test_a_moving_camera_gets_a_new_cloth_each_pose():
+    """The cloth's buffers are reused from pose to pose: the picture of the first pose is not kept by mistake."""
+    r = renderer(sensor=replace(Sensor(), noise=0.0))
+    a = r.render(VIEW, [], dt=0.04)
+    moved = VIEW.moved(aimed((0.0, 0.0, 0.0), 650.0, 60.0, 35.0))
+    b = r.render(moved, [], dt=0.04)
+    fresh = renderer(sensor=replace(Sensor(), noise=0.0))
+    fresh.render(VIEW, [], dt=0.04)
+    assert not np.array_equal(a, b)
+    assert np.array_equal(b, fresh.render(moved, [], dt=0.04))
+
+
+def _pressed(r, solids, tight):
+    """The faces the renderer drops as pressed, with the tight candidate bound or the bounding spheres."""
+    from sim import render as R
+
+    mats = np.array([s.pose.matrix for s in solids])
+    rot, ctr = mats[:, :3, :3], mats[:, :3, 3]
+    half = np.array([s.size for s in solids], dtype=float) / 2.0
+    corners = np.matmul(R._SIGNS[None] * half[:, None, :], rot.transpose(0, 2, 1)) + ctr[:, None, :]
+    normals = rot[:, :, R._FACE_AXIS].transpose(0, 2, 1) * R._FACE_SIGN[None, :, None]
+    fc = ctr[:, None, :] + normals * half[:, R._FACE_AXIS, None]
+    vi, vf = np.nonzero(np.ones((len(solids), 6), bool))
+    tiny = R._TINY
+    try:
+        R._TINY = tiny if tight else np.inf
+        r_, c_ = r._pressing_candidates(fc[vi, vf], vi, ctr, half)
+    finally:
+        R._TINY = tiny
+    pushed = corners[vi[r_][:, None], R._FACES[vf[r_]]] + normals[vi[r_], vf[r_]][:, None, :] * R._CONTACT
+    local = np.matmul(pushed - ctr[c_][:, None, :], rot[c_])
+    hit = (np.abs(local) <= half[c_][:, None, :] + R._CONTACT / 2).all(axis=(1, 2))
+    return len(r_), sorted(set(zip(vi[r_[hit]].tolist(), vf[r_[hit]].tolist())))
+
+
+@pytest.mark.parametrize("seed", [0, 3, 11])
+def test_the_tight_pressed_face_bound_drops_the_faces_the_bounding_spheres_drop(seed):
+    """On the real cell, hand closed on a part and parts stacked: the same faces, fewer pairs looked at."""
+    from sim.cell import build
+
+    c = build(None, seed)
+    world = c.world
+    stacked = [Solid(Transform.xyz_rz(0.0, 0.0, 15.0 + 30.0 * k, 7.0 * k), (30.0, 30.0, 30.0), "wood", f"s{k}")
+               for k in range(3)]
+    solids = world.solids() + stacked + tips_on_cube()
+    r = renderer()
+    n_tight, tight = _pressed(r, solids, True)
+    n_loose, loose = _pressed(r, solids, False)
+    assert tight == loose and len(tight) > 20
+    assert n_tight < n_loose / 2
+
+
+def tips_on_cube():
+    """A closed hand's fingertips pressed against a cube's sides."""
+    cube = Solid(Transform.xyz_rz(200.0, 0.0, 15.0, 20.0), (30.0, 30.0, 30.0), "wood", "held")
+    tips = [Solid(cube.pose @ Transform.trans(0.0, s * 19.0, 0.0), (20.0, 8.0, 16.0), "fingertip", "finger")
+            for s in (-1, 1)]
+    return [cube] + tips
+
+
+def test_the_world_hands_the_renderer_the_same_cube_solids_while_a_part_lies_still():
+    from sim.cell import build
+
+    world = build(None, 2).world
+    a, b = world.solids(), world.solids()
+    wood = [i for i, s in enumerate(a) if s.material == "wood"]
+    assert wood and all(a[i] is b[i] for i in wood)
+    name = a[wood[0]].owner
+    world.parts[name].x += 5.0
+    c = world.solids()
+    moved = [i for i in wood if a[i].owner == name]
+    assert all(c[i] is not a[i] for i in moved) and all(c[i] is a[i] for i in wood if i not in moved)
+    assert all(np.allclose(c[i].pose.matrix[:3, 3], a[i].pose.matrix[:3, 3] + (5.0, 0.0, 0.0)) for i in moved)
