@@ -155,6 +155,70 @@ def modules_cmd(as_json: bool, as_markdown: bool) -> None:
         click.echo(catalogue.text(reg), nl=False)
 
 
+# --- analysis: analyse (thesis chapter 7) --------------------------------------
+
+
+@cli.command("analyse")
+@click.argument("plans", nargs=-1, type=click.Path())
+@click.option("--json", "as_json", is_flag=True, help="The analysis as JSON data.")
+@click.option("--markdown", "as_markdown", is_flag=True, help="The analysis as Markdown (docs/analysis.md).")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
+              help="Also draw the modules' levels (figure 7-5) to this .svg or .png.")
+def analyse_cmd(plans: tuple[str, ...], as_json: bool, as_markdown: bool, output: str | None) -> None:
+    """Chapter 7's analysis of the modules and PLANS (the bundled plans when none is given).
+
+    Hierarchy and levels, classification, per-plan connections (shared parameters, dependencies
+    through the world), coupling, assumption, prior-knowledge and reuse tables, sizes beside the
+    thesis's, and a lint of the catalogue.  Prints Markdown unless --json is given.
+    """
+    import json
+    from pathlib import Path
+
+    import sim
+    import somass
+    from somass.analysis.markdown import markdown
+    from somass.analysis.picture import FORMATS, draw
+    from somass.analysis.report import analyse
+    from somass.atomic import OutputError, atomic_path, check_parent
+    from somass.lang.errors import PlanError
+    from somass.lang.locate import collect_plans
+    from somass.lang.parser import parse
+    from somass.lang.source import read_plan
+    from somass.registry import FamilyImportError, default_registry
+
+    if as_json and as_markdown:
+        click.echo("error: choose one of --json and --markdown", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    if output is not None and Path(output).suffix.lstrip(".").lower() not in FORMATS:
+        click.echo(f"{output}: error: the picture is written as .svg or .png", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    files, missing = collect_plans(plans)
+    for m in missing:
+        click.echo(m, err=True)
+    if not files and not missing:
+        click.echo("error: no plans to analyse", err=True)
+    if missing or not files:
+        raise SystemExit(EXIT_BAD_INPUT)
+    try:
+        registry = default_registry()
+        programs = [(parse(read_plan(f), str(f)), Path(f).stem) for f in files]
+    except FamilyImportError as exc:
+        click.echo(f"error: {exc}", err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    except PlanError as e:
+        click.echo(str(e), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    result = analyse(registry, programs, Path(somass.__file__).parent, Path(sim.__file__).parent)
+    if output is not None:
+        try:
+            check_parent(output)
+            with atomic_path(output) as tmp:
+                draw(registry, tmp, fmt=Path(output).suffix.lstrip(".").lower())
+        except OutputError as exc:
+            _fail_output(exc)
+    click.echo(json.dumps(result.as_dict(), indent=2) if as_json else markdown(result), nl=as_json)
+
+
 # --- bundled data: data, data show --------------------------------------------
 
 
@@ -634,6 +698,48 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
         click.echo(ra.table(report))
     raise SystemExit(EXIT_OK if not report.summary()["failures"] else EXIT_FAILED)
 
+
+
+@experiment_group.command("vision-assembly")
+@click.option("--plans", "n_plans", type=click.IntRange(min=1, max=8), default=6, show_default=True,
+              help="How many figures: the chair, then the other bundled ones by name (the thesis ran 6 plans).")
+@click.option("-n", "n", type=click.IntRange(min=1), default=12, show_default=True,
+              help="Assemblies in all, the figures in turn (the thesis: 12, two of each plan).")
+@click.option("--seed", type=int, default=1000, show_default=True,
+              help="The first assembly's seed; assembly i has seed SEED+i (1000 on: seeds nobody tuned on).")
+@click.option("--cell", "cell", default=None, help="The cell file or bundled cell name (default: the default cell).")
+@click.option("--json", "as_json", is_flag=True, help="Print the assemblies as JSON; the last line is the summary.")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Run the assemblies in this many worker processes (as somass trials; default: one after another).")
+@click.option("--db", "db", type=click.Path(dir_okay=False), default=None,
+              help="Store each assembly in this results database (as somass trials); a second run resumes.")
+def vision_assembly_cmd(n_plans: int, n: int, seed: int, cell: str | None, as_json: bool, workers: int | None,
+                        db: str | None) -> None:
+    """The reliability test of vision-guided assembly (thesis §4.7): planned figures, every part acquired by
+    reach, parts disturbed ±30 mm / ±15°; counted with a 95 % interval and the failures, beside the thesis's 12/12."""
+    from somass.experiments import vision_assembly as va
+
+    cell_path = _data_path("cell", cell)
+    shapes = {f: _data_path("shape", f) for f in va.FIGURES[:n_plans]}
+    _vision_assembly(va, n_plans, n, seed, cell_path, shapes, as_json, workers, db)
+
+
+def _vision_assembly(va, n_plans, n, seed, cell_path, shapes, as_json, workers, db) -> None:
+    import json
+
+    try:
+        report = va.command(n, seed, cell_path, shapes, trial_run, workers or 1, db,
+                            lambda msg: click.echo(msg, err=True))
+    except va.CommandError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(exc.code)
+    if as_json:
+        for t in report.trials:
+            click.echo(json.dumps(t.as_dict()))
+        click.echo(json.dumps(report.summary()))
+    else:
+        click.echo(va.table(report))
+    raise SystemExit(EXIT_OK if report.summary()["verified"] == n else EXIT_FAILED)
 
 # --- trials at scale: trials, trials report (issue 11) -----------------------
 

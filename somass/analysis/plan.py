@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from somass.lang import ast
+from somass.lang.builtins import CONSTANTS
 from somass.lang.errors import Span
 from somass.registry import ModuleSpec, Registry
 
@@ -51,9 +52,12 @@ class PlanCall:
 
 
 def root(e: ast.Expr) -> str | None:
-    """The variable an expression is about: ``b4.get`` for ``b4.get`` and ``b4.get:RZ(0):RZ(90)``."""
+    """The variable an expression is about: ``b4.get`` for ``b4.get`` and ``b4.get:RZ(0):RZ(90)``.
+
+    A built-in constant (``NULL``) is about no location.
+    """
     if isinstance(e, ast.Var):
-        return e.name.lower()
+        return None if e.name.upper() in CONSTANTS else e.name.lower()
     if isinstance(e, ast.BinOp) and e.op == ":":
         return root(e.left)
     return None

@@ -10,7 +10,9 @@ each precondition depends on (a dependency through the world, §7.2:
 
 The walk is static: a fact about a location is followed through the
 location variable it is about (:mod:`somass.analysis.plan`); an argument
-that names no location the walk can follow is not checked.  After an
+that names no location the walk can follow is not checked.  A precondition found unmet is
+reported once and then assumed, so one missing call is not blamed again at
+every later call that needs the same fact.  After an
 ``IF`` only what both branches leave true holds; after a loop only what held
 before and still holds after one pass.  A *given* fact holds from the start
 for every location until a module breaks it.
@@ -134,6 +136,7 @@ def walk(program: ast.Program, registry: Registry) -> Walk:
             text = f.bound(key[1])
             if src is None:
                 missing.append(Missing(c, text, st.broken.get(key)))
+                st.held[key] = Source(spec.name, c.line)   # reported once: assumed from here on
             else:
                 deps.append(Dependency(src, c, text))
         here = Source(spec.name, c.line)
