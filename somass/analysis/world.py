@@ -36,6 +36,7 @@ class Source:
 
     module: str
     line: int
+    assumed: bool = False   #: unmet where it was first needed, and assumed from there on (not a dependency)
 
     @property
     def given(self) -> bool:
@@ -136,8 +137,8 @@ def walk(program: ast.Program, registry: Registry) -> Walk:
             text = f.bound(key[1])
             if src is None:
                 missing.append(Missing(c, text, st.broken.get(key)))
-                st.held[key] = Source(spec.name, c.line)   # reported once: assumed from here on
-            else:
+                st.held[key] = Source(spec.name, c.line, assumed=True)   # reported once: assumed from here on
+            elif not src.assumed:
                 deps.append(Dependency(src, c, text))
         here = Source(spec.name, c.line)
         for f in spec.facts("breaks"):
