@@ -92,8 +92,9 @@ def _context():
     return mp.get_context("fork" if "fork" in methods else "spawn")
 
 
-def run_pool(spec: dict, seeds: Iterable[int], trial: TrialFn, on_result: OnResult, workers: int) -> None:
-    """Trials in a pool of *workers* processes; a dead worker's trials are run again in a new pool."""
+def run_pool(spec: dict, seeds: Iterable[int], trial: TrialFn, on_result: OnResult, workers: int,
+             warn: Callable[[str], None] | None = None) -> None:
+    """Trials in a pool of *workers* processes; a dead worker's trials are run again in a new pool (said to *warn*)."""
     todo = list(seeds)
     restarts = 0
     while todo:
@@ -139,6 +140,8 @@ def run_pool(spec: dict, seeds: Iterable[int], trial: TrialFn, on_result: OnResu
                 if restarts > MAX_POOL_RESTARTS:
                     raise EngineError(f"a pool worker died {restarts} times (seeds in flight: "
                                       f"{', '.join(map(str, sorted(set(lost))))}); the stored trials are kept")
+                if warn is not None:
+                    warn(f"a pool worker died; seeds {', '.join(map(str, sorted(set(lost))))} run again in a new pool")
 
 
 def dask_missing_message() -> str | None:
@@ -191,7 +194,7 @@ def run_dask(spec: dict, seeds: Iterable[int], trial: TrialFn, on_result: OnResu
 
 
 def run(spec: dict, seeds: Iterable[int], trial: TrialFn, on_result: OnResult, *, workers: int | None = None,
-        dask: str | None = None) -> None:
+        dask: str | None = None, warn: Callable[[str], None] | None = None) -> None:
     """Run *trial* on every seed with the chosen engine; ``on_result(seed, result)`` in the parent, per trial."""
     n = workers or default_workers()
     if dask is not None:
@@ -199,4 +202,4 @@ def run(spec: dict, seeds: Iterable[int], trial: TrialFn, on_result: OnResult, *
     elif n == 1:
         run_serial(spec, seeds, trial, on_result)
     else:
-        run_pool(spec, seeds, trial, on_result, n)
+        run_pool(spec, seeds, trial, on_result, n, warn)

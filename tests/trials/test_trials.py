@@ -178,6 +178,7 @@ def test_kill_9_of_the_parent_then_resume_counts_as_an_uninterrupted_run(tmp_pat
             proc.kill()
             proc.wait()
     assert proc.returncode == 0, err
+    assert "a pool worker died; seeds" in err and "run again in a new pool" in err
     assert table(db2) == table(ref)
 
 
