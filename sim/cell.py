@@ -16,6 +16,7 @@ from pathlib import Path
 
 from sim import seeds
 from sim.adept import AdeptArm, AdeptErrors, AdeptGripper, SweepEdge
+from sim.rtx_arm import RTXArm, RTXArmErrors
 from sim.cellfile import CellSpec, load
 from sim.clock import SimClock
 from sim.part import Part
@@ -62,14 +63,17 @@ def make_parts(spec: CellSpec, seed: int, disturbance: tuple[float, float] | Non
 
 
 def build(cell: str | Path | CellSpec | None = None, seed: int = 0,
-          disturbance: tuple[float, float] | None = None, cameras: bool = True) -> SimCell:
+          disturbance: tuple[float, float] | None = None, cameras: bool = True,
+          lean: float | None = None) -> SimCell:
     """Build the cell *cell* (a path, a parsed spec, or None for the default) for *seed*.
 
     The devices are those the cell file's ``[devices]`` declare: the
     manipulator (its arm, gripper and edge), and, through ``sim.rig``, the
     camera heads and the cameras, carried or fixed.  *disturbance* overrides
     the cell file's ``[disturbance]`` ranges as ``(± mm, ± degrees)``.  With
-    ``cameras=False`` no camera is attached (faster, for runs that need no vision).
+    ``cameras=False`` no camera is attached (faster, for runs that need no vision).  When the RTX
+    manipulates it is driven in its motor coordinates (:class:`sim.rtx_arm.RTXArm`); *lean* then fixes
+    the lean of its column (degrees) instead of drawing it.
     """
     spec = cell if isinstance(cell, CellSpec) else load(cell)
     world = World(make_parts(spec, seed, disturbance), physics=spec.physics, hand_geometry=spec.hand,
@@ -77,8 +81,12 @@ def build(cell: str | Path | CellSpec | None = None, seed: int = 0,
     a = spec.adept
     manipulator = spec.devices.manipulator
     rng = seeds.stream(seed, "adept" if manipulator == "adept" else f"arm/{manipulator}")
-    errors = AdeptErrors.draw(rng, a.repeatability, a.accuracy)
-    arm = AdeptArm(world, rng, home=Transform.xyz_rz(*a.home), speed=a.speed, errors=errors)
+    if manipulator == "rtx":
+        arm = RTXArm(world, rng, seeds.stream(seed, "arm/rtx-motion"), Transform.xyz_rz(*a.home),
+                     RTXArmErrors.draw(rng, a.repeatability, a.accuracy, lean=lean), speed=a.speed)
+    else:
+        errors = AdeptErrors.draw(rng, a.repeatability, a.accuracy)
+        arm = AdeptArm(world, rng, home=Transform.xyz_rz(*a.home), speed=a.speed, errors=errors)
     gripper = AdeptGripper(world, seeds.stream(seed, "gripper"))
     edge = SweepEdge(world) if spec.edge.fitted else None
     rig = attach(world, spec, seed) if cameras else None

@@ -77,6 +77,35 @@ class Arm(Protocol):
 
 
 @runtime_checkable
+class MotorArm(Protocol):
+    """A manipulator driven in its own motor coordinates (chapter 5's RTX, §5.2, §5.3).
+
+    ``m = (m1, m2, m3)`` are whatever its three positioning motors are (the
+    RTX's shoulder, elbow and zed); ``m3`` is the one meant to move the hand
+    up and down (§7.4 assumes it within about ±10° of vertical).  Nothing on
+    this side knows how motor space maps to the world: a module learns that
+    from the cameras (``calibrate``).  Such an arm is usually an
+    :class:`Arm` too, its controller's Cartesian moves going through its own
+    (imprecise) kinematics.
+    """
+
+    def move_motors(self, dm1: float = 0.0, dm2: float = 0.0, dm3: float = 0.0) -> None:
+        """Start a relative motion of the three positioning motors (their own units)."""
+
+    def rotate(self, angle: float) -> None:
+        """Start a relative rotation of the wrist about the hand's axis (degrees)."""
+
+    def motors(self) -> tuple[float, float, float, float]:
+        """What the encoders read: (m1, m2, m3, wrist)."""
+
+    @property
+    def moving(self) -> bool: ...
+
+    def wait(self) -> None:
+        """Let time pass until the current motion has ended."""
+
+
+@runtime_checkable
 class Gripper(Protocol):
     """The Adept's pneumatic parallel gripper (white fingertips, black hand, §4.3)."""
 
