@@ -136,8 +136,10 @@ class ResultsDB:
         """Register an experiment series; its key is its name, parameters (content hashes among them) and version."""
         import hashlib
 
+        from somass.trials.spec import HASH_DIGITS
+
         ident = json.dumps({"name": name, "params": params, "version": version}, sort_keys=True)
-        key = hashlib.sha256(ident.encode()).hexdigest()[:16]
+        key = hashlib.sha256(ident.encode()).hexdigest()[:HASH_DIGITS]
         self._conn.execute("INSERT OR IGNORE INTO experiments VALUES (?,?,?,?,?)",
                            (key, name, json.dumps(params, sort_keys=True), version, time.time()))
         return key

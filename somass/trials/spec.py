@@ -13,9 +13,13 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
+
+
+#: Hex digits kept of a sha256: enough to tell files and series apart, short enough to read in a table.
+HASH_DIGITS = 16
 
 
 class SpecError(ValueError):
@@ -23,12 +27,12 @@ class SpecError(ValueError):
 
 
 def content_hash(path: Path) -> str:
-    """sha256 of the file's bytes (hex, 16 digits: enough to tell files apart, short enough to read)."""
+    """sha256 of the file's bytes (the first :data:`HASH_DIGITS` hex digits)."""
     try:
         data = Path(path).read_bytes()
     except OSError as exc:
         raise SpecError(f"{path}: error: cannot read ({exc.strerror})") from None
-    return hashlib.sha256(data).hexdigest()[:16]
+    return hashlib.sha256(data).hexdigest()[:HASH_DIGITS]
 
 
 def project_version() -> str:
@@ -59,7 +63,6 @@ class TrialSpec:
     cell_hash: str
     shape_hash: str | None
     version: str
-    extra: tuple[tuple[str, Any], ...] = field(default=())
 
     @staticmethod
     def make(plan: str, cell: str | None = None, shape: str | None = None,
@@ -76,7 +79,7 @@ class TrialSpec:
         prepared = prepare(plan, cell=cell, shape=shape, yaw=yaw, disturbance=disturbance)
         figure = prepared.shape_cells if prepared.shape_cells is not None else (prepared.header or {}).get("figure")
         shape_hash = None if figure is None else hashlib.sha256(
-            json.dumps([list(c) for c in figure]).encode()).hexdigest()[:16]
+            json.dumps([list(c) for c in figure]).encode()).hexdigest()[:HASH_DIGITS]
         dist = None if prepared.disturbance is None else tuple(float(v) for v in prepared.disturbance)
         return TrialSpec(plan, cell, shape, dist, tuple(faults), yaw, content_hash(prepared.plan_path),
                          content_hash(prepared.cell_path), shape_hash, project_version())
@@ -87,14 +90,13 @@ class TrialSpec:
         ident = {"plan": self.plan_hash, "cell": self.cell_hash, "shape": self.shape_hash,
                  "disturbance": list(self.disturbance) if self.disturbance else None,
                  "faults": list(self.faults), "yaw": self.yaw, "version": self.version}
-        return hashlib.sha256(json.dumps(ident, sort_keys=True).encode()).hexdigest()[:16]
+        return hashlib.sha256(json.dumps(ident, sort_keys=True).encode()).hexdigest()[:HASH_DIGITS]
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-able, and what a worker needs to run a trial (the trial function takes this dict)."""
         d = asdict(self)
         d["disturbance"] = list(self.disturbance) if self.disturbance else None
         d["faults"] = list(self.faults)
-        d.pop("extra")
         return d
 
     def run_command(self, seed: int) -> str:
