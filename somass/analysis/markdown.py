@@ -60,6 +60,14 @@ def _plan(p: PlanAnalysis) -> list[str]:
         out += [f"| `{a}` | `{b}` | `{f}` | {', '.join(lines)} |" for (a, b, f), lines in groups.items()]
     else:
         out.append("None.")
+    for i in p.inside:
+        out += ["", f"### Inside `{i.module}` (§7.3)", "",
+                f"What each child of `{i.module}` assumes, and which earlier child (or `{i.module}`'s caller) "
+                "leaves it so, walking the children in the order its spec lists them.", "",
+                "| established by | assumed by | fact |", "|---|---|---|"]
+        out += [f"| `{x.source}` | `{x.target}` | `{x.fact}` |" for x in i.links]
+        if i.unmet:
+            out += ["", "Unmet inside: " + ", ".join(f"`{c}` assumes `{f}`" for c, f in i.unmet) + "."]
     out += ["", "### Unmet assumptions", ""]
     if p.missing:
         out += [f"- line {m.call.line}: {m.message()}" for m in p.missing]

@@ -16,7 +16,8 @@ from pathlib import Path
 
 from somass.analysis.classify import Classified, classify
 from somass.analysis.connections import Shared, WorldLink, shared, world_links
-from somass.analysis.hierarchy import EdgeComparison, compare, cycles, levels, program_hierarchy
+from somass.analysis.hierarchy import EdgeComparison, children, compare, cycles, levels, program_hierarchy
+from somass.analysis.inside import Inside, inside
 from somass.analysis.lint import Finding, lint
 from somass.analysis.reuse import ReuseRow, reuse
 from somass.analysis.size import SizeRow, plan_lines, sizes
@@ -38,6 +39,7 @@ class PlanAnalysis:
     shared: tuple[Shared, ...]
     links: tuple[WorldLink, ...]
     missing: tuple[Missing, ...]
+    inside: tuple[Inside, ...] = ()                    #: the non-ground modules it calls, child by child (§7.3)
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,8 @@ class Analysis:
                 "world_links": [dataclasses.asdict(link) for link in p.links],
                 "missing": [{"line": m.call.line, "col": m.call.col, "module": m.call.module, "fact": m.fact,
                              "message": m.message()} for m in p.missing],
+                "inside": [{"module": i.module, "links": [dataclasses.asdict(x) for x in i.links],
+                            "unmet": [list(u) for u in i.unmet]} for i in p.inside],
             }
 
         return {
@@ -83,8 +87,10 @@ def analyse_plan(program: ast.Program, registry: Registry, name: str = "") -> Pl
     for c in w.calls:
         if c.module not in mods:
             mods.append(c.module)
+    kids = children(registry)
     return PlanAnalysis(program.path, name or Path(program.path).stem, len(w.calls), tuple(mods),
-                        program_hierarchy(registry, mods), shared(w.calls), world_links(w), w.missing)
+                        program_hierarchy(registry, mods), shared(w.calls), world_links(w), w.missing,
+                        tuple(inside(registry, m) for m in mods if kids[m]))
 
 
 def analyse(registry: Registry, programs: list[tuple[ast.Program, str]], somass_root: Path,

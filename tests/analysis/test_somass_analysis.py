@@ -50,3 +50,18 @@ def test_reach_in_zpatgets_place_breaks_none_of_zgets_assumptions():
     assert ({(x.target, x.fact) for x in b.links} == {(x.target, x.fact) for x in a.links})
     assert [s.modules for s in b.shared if s.communicates] == [("reach", "zget")]
     assert b.shared[0].uses[0].mode == "inout"      # reach updates b1.get for zget (§7.3)
+
+
+def test_inside_reach_each_child_is_handed_the_world_the_next_assumes():
+    """§7.3: meeting → head-follow-hand-to (the camera sees the hand) → find-part and hand-approach (the hand
+    above the part, the camera aimed at it); the empty hand is reach's own precondition."""
+    text = SOMASS_PICK_AND_PLACE.replace("CALL zpatget(b1.get, RZ(90), -0.5,1.5, RZ(0), -0.5,0.5)", "CALL reach(b1.get)")
+    (i,) = plan(text).inside
+    assert i.module == "reach" and i.unmet == ()
+    got = {(x.source, x.target, x.fact) for x in i.links}
+    assert got == {("(its caller)", "meeting", "hand-empty"), ("meeting", "head-follow-hand-to", "camera-sees-hand"),
+                   ("(its caller)", "find-part", "hand-empty"), ("head-follow-hand-to", "find-part", "hand-above"),
+                   ("head-follow-hand-to", "find-part", "camera-aimed-at"),
+                   ("(its caller)", "hand-approach", "hand-empty"),
+                   ("head-follow-hand-to", "hand-approach", "hand-above"),
+                   ("head-follow-hand-to", "hand-approach", "camera-aimed-at")}

@@ -143,3 +143,25 @@ def test_cli_warnings_leave_exit_0_and_strict_makes_them_errors(tmp_path):
     assert d["message"] == "zget assumes part-at-nominal(b4.get); nothing before line 17 establishes it"
     r = invoke("check", "--json", "--strict", str(p))
     assert r.exit_code == 1 and json.loads(r.output)["problems"] == 1
+
+
+#: Deleting these calls from plan56 leaves a plan whose calls' stated assumptions still hold, and why.
+UNSEEN = {
+    "zjustz": "its new height is read by no module's precondition (the sweep and snap do not depend on it)",
+    "zmanip": "the grasp's orientation is the planner's, which no fact of the vocabulary states",
+}
+
+
+@pytest.mark.parametrize("k", [k for k, s in enumerate(lines_of("plan56.txt")) if s.startswith("CALL")])
+def test_deleting_any_one_call_of_plan56_is_caught_unless_no_stated_assumption_depends_on_it(k):
+    lines = lines_of("plan56.txt")
+    module = lines[k][5:].split("(")[0]
+    last_zput = max(i for i, s in enumerate(lines) if s.startswith("CALL zput"))
+    del lines[k]
+    ds = check_text("\n".join(lines) + "\n", "d.txt", REG, CELL, world=True)
+    if module == "zpcalc":      # its put location is then undefined: an error of the checker itself
+        assert [d.severity for d in ds] == ["error"] and "undefined name" in ds[0].message
+    elif module in UNSEEN or k == last_zput:    # the last put-down: no later call needs the hand empty
+        assert ds == []
+    else:
+        assert ds and all(d.severity == "warning" and d.span.line >= k + 1 for d in ds), [d.format() for d in ds]
