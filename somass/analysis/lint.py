@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from somass.analysis.facts import FACTS
 from somass.analysis.hierarchy import cycles
+from somass.analysis.thesis import A3, FIG_7_4_MOTIONS, FIG_7_4_NON_GROUND, FIG_7_4_VISUAL
 from somass.registry import Registry
 
 #: The agents a name may start with (§7.1).
@@ -35,16 +36,28 @@ class Finding:
     detail: str
 
 
+def thesis_names() -> frozenset[str]:
+    """Every module name appendix A.3 and figure 7-4 give."""
+    named = {x for rows in A3.values() for p, cs in rows for x in (p, *cs)}
+    named |= set(FIG_7_4_VISUAL) | set(FIG_7_4_MOTIONS) | {n for ns in FIG_7_4_NON_GROUND.values() for n in ns}
+    return frozenset(named)
+
+
 def naming(name: str, family: str) -> str | None:
-    """Why *name* breaks Noun-Verb-Object, or None when it keeps it."""
+    """Why *name* breaks Noun-Verb-Object, or None when it keeps it (saying when the name is the thesis's own)."""
     words = name.split("-")
     rest = words[1:] if words[0] in NOUNS else words
     if not rest:
-        return "a noun alone: no verb"
-    if rest[0] not in VERBS:
+        why = "a noun alone: no verb"
+    elif rest[0] not in VERBS:
         why = f"'{rest[0]}' is not a verb" + (" after the agent" if rest is not words else "")
-        return why + ("; a SOMASS name (Malcolm 1987), older than the convention" if family == "somass" else "")
-    return None
+    else:
+        return None
+    if family == "somass":
+        return why + "; a SOMASS name (Malcolm 1987), older than the convention"
+    if name in thesis_names():
+        return why + "; the thesis's own name (appendix A)"
+    return why
 
 
 def lint(registry: Registry, called_by_plans=()) -> tuple[Finding, ...]:

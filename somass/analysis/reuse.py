@@ -7,13 +7,19 @@ is read from the registry: a module of one family that a module of another
 family uses is reused unchanged there; a module whose name is another's
 with a qualifier added is a modified version of it (§7.1: "a long name
 usually indicates that it is similar to another module but with extra
-qualifications"); every other module is new in its family.
+qualifications", ``hand-move-above`` and ``hand-move-above-stereo``); every
+other module is new in its family.  A qualifier is one of the thesis's
+(:data:`QUALIFIERS`): ``hand-move-above`` is not a ``hand-move`` qualified,
+but a motion with an object of its own.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from somass.registry import Registry
+
+#: The qualifiers the thesis adds to a name to make a variant (appendix A; §7.6 and hand-move-track-improve).
+QUALIFIERS = ("stereo", "improve", "approximate", "precise", "slowly", "with-block", "half-stereo")
 
 
 @dataclass(frozen=True)
@@ -33,7 +39,8 @@ def reuse(registry: Registry) -> tuple[ReuseRow, ...]:
                 users.setdefault(u, set()).add(s.family)
     out = []
     for s in registry:
-        base = max((n for n in specs if n != s.name and s.name.startswith(n + "-")), key=len, default="")
+        base = next((s.name[:-len(q) - 1] for q in QUALIFIERS
+                     if s.name.endswith("-" + q) and s.name[:-len(q) - 1] in specs), "")
         if s.name in users:
             out.append(ReuseRow(s.name, s.family, "reused unchanged",
                                 "by " + ", ".join(sorted(users[s.name])) + " modules"))

@@ -27,8 +27,9 @@ def test_a_planted_ring_and_an_unestablished_fact_are_found():
     ("reach", "single", None),
     ("get-two-blocks", "vision", None),
     ("head-look-down", "single", None),
-    ("meeting", "single", "'meeting' is not a verb"),
-    ("head-vertical", "active", "'vertical' is not a verb after the agent"),
+    ("meeting", "single", "'meeting' is not a verb; the thesis's own name (appendix A)"),
+    ("head-vertical", "active", "'vertical' is not a verb after the agent; the thesis's own name (appendix A)"),
+    ("hand-sideways", "single", "'sideways' is not a verb after the agent"),
     ("hand", "single", "a noun alone: no verb"),
     ("zget", "somass", "'zget' is not a verb; a SOMASS name (Malcolm 1987), older than the convention"),
 ])

@@ -65,3 +65,13 @@ def test_inside_reach_each_child_is_handed_the_world_the_next_assumes():
                    ("(its caller)", "hand-approach", "hand-empty"),
                    ("head-follow-hand-to", "hand-approach", "hand-above"),
                    ("head-follow-hand-to", "hand-approach", "camera-aimed-at")}
+
+
+def test_reuse_across_families():
+    from somass.analysis.reuse import reuse
+
+    rows = {r.module: (r.status, r.detail) for r in reuse(REG) if r.status != "new"}
+    assert rows == {"find-moving": ("reused unchanged", "by single modules"),
+                    "subtract-pictures": ("reused unchanged", "by single modules"),
+                    "take-picture": ("reused unchanged", "by single modules"),
+                    "hand-move-track-improve": ("modified", "a variant of hand-move-track")}
