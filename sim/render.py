@@ -189,7 +189,7 @@ class Renderer:
         self._tones: dict[str, float] = {}
         self._ray_cache: dict[tuple, np.ndarray] = {}
         self._cloth_buf: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-        self._mat_cache: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._mat_cache: dict[tuple, tuple[np.ndarray, ...]] = {}
         cloth_shadow = np.array(CLOTH, dtype=float) * lamp.ambient
         self._shadow_albedo = {1: np.array([grey(cloth_shadow)]), 3: cloth_shadow}
         #: the automatic gain's state (None until the first frame)
@@ -207,21 +207,23 @@ class Renderer:
             self._tones[owner] = t
         return t
 
-    def _materials(self, solids) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Each solid's material index, whether it is wood, and its wood tone (1 for anything else).
+    def _materials(self, solids) -> tuple[np.ndarray, ...]:
+        """Per solid: material index, whether it is wood, wood tone (1 if not), half size, and corners in its own frame.
 
-        Cached per list of (material, owner): the scene's make-up changes far
-        more rarely than its poses.
+        Cached per list of (material, owner, size): the scene's make-up
+        changes far more rarely than its poses.
         """
-        key = tuple((s.material, s.owner) for s in solids)
+        key = tuple((s.material, s.owner, s.size) for s in solids)
         got = self._mat_cache.get(key)
         if got is None:
-            mat = np.array([_MATERIAL_INDEX[m] for m, _ in key])
+            mat = np.array([_MATERIAL_INDEX[m] for m, _, _ in key])
             is_wood = mat == _WOOD
-            tone = np.array([self._tone(o) if w else 1.0 for (_, o), w in zip(key, is_wood)])
+            tone = np.array([self._tone(o) if w else 1.0 for (_, o, _), w in zip(key, is_wood)])
+            half = np.array([s for _, _, s in key], dtype=float) / 2.0
+            local = _SIGNS[None] * half[:, None, :]
             if len(self._mat_cache) > _CACHE_LIMIT:
                 self._mat_cache.clear()
-            got = self._mat_cache[key] = (mat, is_wood, tone)
+            got = self._mat_cache[key] = (mat, is_wood, tone, half, local)
         return got
 
     def _background(self, camera: PinholeCamera, channels: int, step: int) -> np.ndarray:
@@ -381,10 +383,11 @@ class Renderer:
     def _vignette_at(self, polys: np.ndarray, x0: int, y0: int) -> np.ndarray:
         """The vignetting factor at each polygon's centroid (polys in fixed-point window pixels)."""
         h, w = self._vig.shape
-        c = polys.mean(axis=1) / _ONE
-        u = np.clip(np.rint(c[:, 0]).astype(np.int64) + x0, 0, w - 1)
-        v = np.clip(np.rint(c[:, 1]).astype(np.int64) + y0, 0, h - 1)
-        return self._vig[v, u]
+        c = np.rint(polys.mean(axis=1) / _ONE).astype(np.int64)
+        c += (x0, y0)
+        np.maximum(c, 0, out=c)
+        np.minimum(c, (w - 1, h - 1), out=c)
+        return self._vig[c[:, 1], c[:, 0]]
 
     @staticmethod
     def _pressing_candidates(vfc: np.ndarray, vi: np.ndarray, ctr: np.ndarray, half: np.ndarray):
@@ -417,8 +420,8 @@ class Renderer:
             return None
         mats = np.array([s.pose.matrix for s in solids])                     # n,4,4
         rot, ctr = mats[:, :3, :3], mats[:, :3, 3]
-        half = np.array([s.size for s in solids], dtype=float) / 2.0         # n,3
-        corners = np.matmul(_SIGNS[None] * half[:, None, :], rot.transpose(0, 2, 1)) + ctr[:, None, :]
+        mat, is_wood, tone, half, local = self._materials(solids)           # half: n,3; local: n,8,3
+        corners = np.matmul(local, rot.transpose(0, 2, 1)) + ctr[:, None, :]
         cpos = cam.position
         lamp = self.lamp
         hh, ww = img.shape[:2]
@@ -469,7 +472,6 @@ class Renderer:
             return None
         self.faces_drawn = len(vi)
         light = lamp.light(fc[vi, vf], normals[vi, vf]) * gain * self._vignette_at(polys, x0, y0)
-        mat, is_wood, tone = self._materials(solids)
         albedo = (_ALBEDO_GREY if ch == 1 else _ALBEDO_BGR)[mat[vi]]
         cols = (albedo * (light * tone[vi])[:, None]).tolist()
         woods = is_wood[vi]

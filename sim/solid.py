@@ -8,8 +8,8 @@ the camera robot when in view.
 """
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -57,14 +57,20 @@ class CubeSolids:
     def __init__(self) -> None:
         self._cache: dict[tuple, list[Solid]] = {}
 
-    def of(self, owner: str, base: Transform, cells: Sequence[tuple[int, int, int]], cube: float) -> list[Solid]:
-        """The solids of the cubes *cells* (cube units) of a part *owner* at *base*, each *cube* mm on a side."""
-        key = (owner, base.matrix.tobytes(), tuple(cells), float(cube))
+    def of(self, part, pose: Transform | None = None) -> list[Solid]:
+        """The solids of *part*'s cubes (a :class:`sim.part.Part`) at *pose*, or where it lies when None.
+
+        A lying part is looked up by its x, y, z and yaw, so its pose is not
+        even made unless it has moved; a pose given is looked up by its matrix.
+        """
+        where = struct.pack("4d", part.x, part.y, part.z, part.yaw) if pose is None else pose.matrix.tobytes()
+        key = (part.name, tuple(part.cells), float(part.cube), where)   # bytes: -0.0 is not 0.0 here
         got = self._cache.get(key)
         if got is None:
             if len(self._cache) >= CUBE_CACHE:
                 self._cache.clear()
-            s = cube
-            got = self._cache[key] = [Solid(base @ Transform.trans(s * i, s * j, s * k), (s, s, s), "wood", owner)
-                                      for (i, j, k) in cells]
+            base = part.pose if pose is None else pose
+            s = part.cube
+            got = self._cache[key] = [Solid(base @ Transform.trans(s * i, s * j, s * k), (s, s, s), "wood", part.name)
+                                      for (i, j, k) in part.cells]
         return got

@@ -134,7 +134,7 @@ class World(Pushers, Jaw, Settling, Bodies):
         out: list[Solid] = []
         for name in sorted(self.parts):
             p = self.parts[name]
-            out.extend(self._cube_solids.of(name, self.part_pose(name), p.cells, p.cube))
+            out.extend(self._cube_solids.of(p, self.part_pose(name) if name == self.held else None))
         hg = self.hand_geometry
         top = hg.finger_length - hg.tip_length / 2
         out.append(Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] / 2), hg.palm, "hand", "hand"))
