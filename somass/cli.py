@@ -1,4 +1,4 @@
-"""The ``somass`` command line: click commands only (DESIGN §3, §10).
+"""The ``somass`` command line: click commands only (docs/architecture.md §3, §10).
 
 This is the composition root: the one file under ``somass/`` allowed to
 import ``sim`` and build a simulated cell.  Commands parse their options and
