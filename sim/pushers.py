@@ -29,6 +29,8 @@ from somass.geometry import Transform
 NEAR_MARGIN = 20.0
 #: Finger footprints remembered per (wrist pitch, jaw width) before the cache is emptied.
 FOOTPRINT_CACHE = 64
+#: Pusher height ranges whose contact levels are remembered before that cache is emptied.
+LEVELS_CACHE = 1024
 
 
 @dataclass
@@ -86,12 +88,14 @@ class Pushers:
     _fingers: list[_Pusher]
     _edge: _Pusher | None
     _fcache: dict
+    _lcache: dict
     _close: list[str]
     jaw_moving: bool   # a property of the jaw (sim.jaw)
 
     def _init_pushers(self) -> None:
         ph = self.physics
         self._fcache = {}
+        self._lcache: dict[tuple[float, float, float], int] = {}
         self._close = []
         self.speed_hint = 0.0           # mm/s the hand may move at (the arm sets it)
         self.edge_down = False
@@ -129,8 +133,9 @@ class Pushers:
         The footprint is the finger's extent in the hand's yaw frame, so a
         pitched wrist (side grasp) lays the finger's length on the table plane.
         """
-        m = self.hand_pose.matrix
-        pitch = math.atan2(-m[2, 0], m[2, 2])
+        # the matrix's entries as Python floats: the same doubles, without numpy's cost per scalar
+        (m00, m01, _, tx), (m10, m11, _, ty), (m20, _, m22, tz), _ = self.hand_pose.matrix.tolist()
+        pitch = math.atan2(-m20, m22)
         key = (round(pitch, 9), self.jaw_width)
         cached = self._fcache.get(key)
         if cached is None:
@@ -138,10 +143,9 @@ class Pushers:
             if len(self._fcache) > FOOTPRINT_CACHE:
                 self._fcache.clear()
             self._fcache[key] = cached
-        cy, sy = m[0, 0] / max(1e-12, math.hypot(m[0, 0], m[1, 0])), m[1, 0] / max(1e-12, math.hypot(m[0, 0], m[1, 0]))
-        if abs(m[2, 0]) > 0.999:  # pitched to ±90: yaw from the hand's y axis
-            cy, sy = m[1, 1], -m[0, 1]
-        tx, ty, tz = m[0, 3], m[1, 3], m[2, 3]
+        cy, sy = m00 / max(1e-12, math.hypot(m00, m10)), m10 / max(1e-12, math.hypot(m00, m10))
+        if abs(m20) > 0.999:  # pitched to ±90: yaw from the hand's y axis
+            cy, sy = m11, -m01
         return [(tx + cy * u - sy * v, ty + sy * u + cy * v, tz + lo, tz + hi, w, t) for (u, v, lo, hi, w, t) in cached]
 
     def _pusher_targets(self) -> list[tuple[_Pusher, float, float, float, float, float, bool]]:
@@ -178,8 +182,18 @@ class Pushers:
             touching |= self._drive(pusher, x, y, ang, lo, hi, on, dt)
         return touching
 
+    def _levels(self, lo: float, hi: float) -> int:
+        """``levels_mask(lo, hi, level)``, remembered: a hand moving level asks for the same heights step after step."""
+        key = (lo, hi, self.physics.level)
+        mask = self._lcache.get(key)
+        if mask is None:
+            if len(self._lcache) > LEVELS_CACHE:
+                self._lcache.clear()
+            mask = self._lcache[key] = levels_mask(lo, hi, self.physics.level)
+        return mask
+
     def _drive(self, p: _Pusher, x: float, y: float, ang: float, lo: float, hi: float, on: bool, dt: float) -> bool:
-        mask = levels_mask(lo, hi, self.physics.level) if on else 0
+        mask = self._levels(lo, hi) if on else 0
         p.lo, p.hi = lo, hi
         if p.mask != mask:
             p.shape.filter = pymunk.ShapeFilter(categories=mask, mask=mask)
@@ -243,7 +257,7 @@ class Pushers:
         """Could a pusher reach a part within *horizon* seconds, at the speed it may move?"""
         v = self.speed_hint + (2.0 * self.hand_geometry.finger_speed if self.jaw_moving else 0.0)
         for pusher, x, y, ang, lo, hi, on in self._pusher_targets():
-            mask = levels_mask(lo, hi, self.physics.level) if on else 0
+            mask = self._levels(lo, hi) if on else 0
             reach = CONTACT_MARGIN + NEAR_MARGIN + max(v, pusher.speed) * horizon
             if mask and self._gap(x, y, ang, pusher.dims, mask) < reach:
                 return True
