@@ -976,8 +976,9 @@ def trials_run_cmd(plan: str, cell: str | None, shape: str | None, seeds: range,
 
         code = EXIT_OK
         try:
-            engine.run(spec.as_dict(), todo, trial_run, on_result, workers=workers, dask=dask,
-                       warn=lambda msg: click.echo(f"\nwarning: {msg}", err=True))
+            if todo:
+                engine.run(spec.as_dict(), todo, trial_run, on_result, workers=workers, dask=dask,
+                           warn=lambda msg: click.echo(f"\nwarning: {msg}", err=True))
         except ValueError as exc:            # bad input the run found (a plan that fails its check …)
             bar.close()
             click.echo(str(exc), err=True)
