@@ -60,6 +60,8 @@ class Target:
     #: part name -> (x, y) mm its cells are shifted by in the origin's frame: the planned padding
     #: and finger gaps (header ``pads`` times ``gap``, docs/planner.md); scored against cells + pads.
     pads: dict[str, tuple[float, float]] | None = None
+    #: a stack (chapter 5, §5.3.2): the parts bottom to top, each scored on the one below (:func:`score_stack`)
+    stack: tuple[str, ...] | None = None
 
     @staticmethod
     def from_header(data: dict, locations: dict[str, Transform], cube: float) -> "Target":
@@ -99,6 +101,14 @@ class Target:
         def moved(cs: frozenset[Cell3]) -> frozenset[Cell3]:
             return frozenset((c[0] + d[0], c[1] + d[1], c[2] + d[2]) for c in cs)
 
+        if "stack" in data:
+            st = data["stack"]
+            if not (isinstance(st, list) and len(st) >= 2 and all(isinstance(n, str) for n in st)):
+                raise TargetError("somass-target: field stack: expected a list of two or more part names, bottom first")
+            c = data.get("cube", cube)
+            if not isinstance(c, (int, float)) or c <= 0:
+                raise TargetError("somass-target: field cube: expected a positive number")
+            return Target(o, float(c), stack=tuple(st), name="stack")
         parts = None
         key = "cells" if "cells" in data else "parts"
         if key in data:
@@ -175,8 +185,57 @@ def _grid(world: World, name: str, target: Target) -> tuple[list[Cell3], float, 
     return cells, worst, max(abs(rel), min(tilt, 90.0 - tilt))
 
 
+#: A block of a stack is in place when its centre is within this of the centre of the one below, horizontally
+#: (a quarter of chapter 5's 40 mm block: it rests flat and steady, well inside the thesis's blind stacking)
+STACK_OFFSET_TOL = 10.0
+#: ... and its yaw within this of the one below's, modulo 90° (a cube's faces)
+STACK_YAW_TOL = 10.0
+
+
+def score_stack(world: World, names: tuple[str, ...], cube: float) -> Score:
+    """A stack of one-cube parts, bottom first (§5.3.2): each on the one below, offset and yaw from it.
+
+    The bottom one must rest on the table; each other one directly on the one below (its bottom within
+    2 mm of the other's top), at rest, supported, not held, within :data:`STACK_OFFSET_TOL` and
+    :data:`STACK_YAW_TOL` of it.  ``position_error`` is the horizontal offset (mm) from the one below
+    (0 for the bottom), ``yaw_error`` the yaw from it.
+    """
+    out: dict[str, PartScore] = {}
+    reasons: list[str] = []
+    below = None
+    for level, name in enumerate(names):
+        if name not in world.parts:
+            reasons.append(f"{name}: no such part in the cell")
+            continue
+        p = world.parts[name]
+        held = world.held == name
+        rest = world.at_rest(name)
+        others = [o for n, o in world.parts.items() if n != name and n != world.held]
+        s = settle(p, others, world.surfaces) if not held else None
+        supported = s is not None and s.stable and abs(s.z - p.z) < 0.5
+        if below is None:
+            off, yerr, on = 0.0, 0.0, abs(p.z - p.cube / 2.0) < 2.0
+        else:
+            off = math.hypot(p.x - below.x, p.y - below.y)
+            yerr = abs((p.yaw - below.yaw + 45.0) % 90.0 - 45.0)
+            on = abs((p.z - p.cube / 2.0) - (below.z + below.cube / 2.0)) < 2.0
+        ok = on and off <= STACK_OFFSET_TOL and yerr <= STACK_YAW_TOL and rest and supported and not held
+        out[name] = PartScore(name, off, yerr, ((0, 0, level),) if on else (), ((0, 0, level),), rest, supported, ok)
+        if not ok:
+            why = [w for w, bad in ((f"not on {'the table' if below is None else 'the one below'}", not on),
+                                    (f"{off:.1f} mm off the one below", off > STACK_OFFSET_TOL),
+                                    (f"turned {yerr:.1f} deg from the one below", yerr > STACK_YAW_TOL),
+                                    ("not at rest", not rest), ("not supported", not supported), ("in the hand", held))
+                   if bad]
+            reasons.append(f"{name}: " + ", ".join(why))
+        below = p
+    return Score(out, not reasons and len(out) == len(names), tuple(reasons))
+
+
 def score(world: World, target: Target) -> Score:
     """Score the world's assembly against *target* (see the module docstring for the rules)."""
+    if target.stack is not None:
+        return score_stack(world, target.stack, target.cube)
     names = sorted(target.parts) if target.parts is not None else sorted(world.parts)
     reasons: list[str] = []
     out: dict[str, PartScore] = {}

@@ -82,7 +82,7 @@ class MotorArm(Protocol):
 
     ``m = (m1, m2, m3)`` are whatever its three positioning motors are (the
     RTX's shoulder, elbow and zed); ``m3`` is the one meant to move the hand
-    up and down (§7.4 assumes it within about ±10° of vertical).  Nothing on
+    up (increasing) and down (§7.4 assumes it within about ±10° of vertical).  Nothing on
     this side knows how motor space maps to the world: a module learns that
     from the cameras (``calibrate``).  Such an arm is usually an
     :class:`Arm` too, its controller's Cartesian moves going through its own

@@ -32,7 +32,7 @@ from somass.lang.errors import Span
 from somass.lang.evaluate import EvalError, evaluate, truth
 from somass.lang.limits import argument_problem, written_problem
 from somass.geometry import Transform
-from somass.registry import ModuleFailure, ModuleSpec, Ref, Registered, Registry, SpecError, UndeclaredCall, default_registry
+from somass.registry import Handle, ModuleFailure, ModuleSpec, Ref, Registered, Registry, SpecError, UndeclaredCall, default_registry
 
 
 class PlanFailure(Exception):
@@ -232,7 +232,7 @@ class Interpreter:
             return self.vars[key]
 
         def set_(value):
-            if not isinstance(value, (Transform, int, float)) or isinstance(value, bool):
+            if not isinstance(value, (Transform, int, float, Handle)) or isinstance(value, bool):
                 raise ModuleFailure("interpreter", f"a module wrote {type(value).__name__} into '{name}'")
             self.vars[key] = value
 

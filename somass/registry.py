@@ -35,9 +35,23 @@ class Kind(str, Enum):
     TRANSFORM = "transform"  #: a transformation / location (mm, degrees)
     SYMBOL = "symbol"        #: a named constant of the cell, such as ``drop``
     VALUE = "value"          #: an internal value (an image, an edge): ground modules only, never from a plan
+    HANDLE = "handle"        #: an opaque handle on something a module saw (chapter 5's blocks, §7.4): not a location
 
 
-PLAN_KINDS = frozenset({Kind.REAL, Kind.TRANSFORM, Kind.SYMBOL})
+PLAN_KINDS = frozenset({Kind.REAL, Kind.TRANSFORM, Kind.SYMBOL, Kind.HANDLE})
+
+
+class Handle:
+    """An opaque value one module writes into a plan variable for another to read (``Kind.HANDLE``).
+
+    ``get-three-blocks`` hands ``pick`` the blocks it saw as image-space
+    handles, not locations: nothing in the plan knows where a block is in
+    the world (§5.1, §7.4).  A plan can only pass a handle on; ``somass
+    check`` refuses one where a location is wanted, and a location where a
+    handle is.  Subclasses carry what their modules need.
+    """
+
+    __slots__ = ()
 
 
 class Mode(str, Enum):

@@ -34,7 +34,7 @@ from somass.lang.source import decode_plan, read_plan
 from somass.registry import Kind, Mode, Registry, default_registry
 
 _KIND_WORD = {Kind.REAL: "a real", Kind.TRANSFORM: "a transformation", Kind.SYMBOL: "a symbol",
-              Kind.VALUE: "an internal value"}
+              Kind.VALUE: "an internal value", Kind.HANDLE: "a handle (on something a module saw)"}
 
 #: A name whose kind is not known statically (a ``.PROGRAM`` parameter).
 ANY = None

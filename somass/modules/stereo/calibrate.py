@@ -1,0 +1,117 @@
+"""``calibrate``: three small moves of the hand give J, the map from motor space to image space (thesis §5.2, eq. 5.6).
+
+"J could be approximated sufficiently by measuring the result of a sequence
+of independent small motions of each of the motors m1, m2, m3 and noting the
+resultant changes in p" (§5.2).  With the moves as the columns of ΔM and the
+image changes as the columns of ΔP, J = ΔP ΔM⁻¹ (the printed matrix 5.6 is
+damaged; this is the form consistent with p = (x_L, x_R, y_L), J_ij =
+Δp_i/Δm_j for axis moves).  The moves need not be along the axes.
+
+Each move must shift the image by at least :data:`MIN_SHIFT` pixels (else it
+is doubled and made again) and the three image motions must be independent:
+scaled to unit length, their matrix's condition number is at most
+:data:`MAX_CONDITION`, or ``calibrate`` fails by name.  The change of y_R is
+kept too (a 4×3 ``full`` map): ``hand-rotate-to-parallel-fixed`` works in
+either camera.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from somass.modules.stereo.design import FAMILY
+from somass.modules.stereo.devices import motor_arm
+from somass.modules.stereo.views import Calibration, StereoHand
+from somass.registry import ModuleFailure, behaviour, param
+
+#: The first calibration moves (m1, m2 in degrees, m3 in mm): a shoulder or elbow degree moves the hand
+#: 4-9 mm at the RTX's reach in the working area, 5-12 px at 70 cm; small enough to stay linear.
+STEPS = (2.0, 2.0, 12.0)
+MIN_SHIFT = 10.0       #: pixels each calibration move must shift the hand's image by (§5.2's "small motions")
+MAX_DOUBLINGS = 2      #: a move too small to see is doubled at most this many times
+#: The largest condition number of the three unit image motions: beyond it two of the moves look alike in
+#: both cameras (a camera nearly along a motion) and J⁻¹ would amplify a pixel of noise into centimetres.
+MAX_CONDITION = 25.0
+
+
+def jacobian(moves, vectors) -> np.ndarray:
+    """J with vectors[k] = J @ moves[k] for the three motor motions *moves* (rows) and image changes *vectors*.
+
+    *vectors* may have more than three components per row (y_R too): J then has as many rows.
+    """
+    dm = np.asarray(moves, dtype=float)
+    dp = np.asarray(vectors, dtype=float)
+    if dm.shape != (3, 3) or dp.shape[0] != 3:
+        raise ValueError(f"three moves of three motors and their three image changes are needed, not "
+                         f"{dm.shape} and {dp.shape}")
+    return dp.T @ np.linalg.inv(dm.T)
+
+
+def condition(vectors) -> float:
+    """The condition number of the three image motions (p components), each scaled to unit length."""
+    v = np.asarray(vectors, dtype=float)[:, :3]
+    n = np.linalg.norm(v, axis=1)
+    if np.any(n < 1e-9):
+        return float("inf")
+    return float(np.linalg.cond((v / n[:, None]).T))
+
+
+def estimate(moves, vectors) -> Calibration:
+    """The calibration from three moves and the (x_L, x_R, y_L, y_R) changes they made; fails if ill-conditioned."""
+    c = condition(vectors)
+    if not np.isfinite(c) or c > MAX_CONDITION:
+        raise ModuleFailure("calibrate", f"J is ill-conditioned (condition {c:.1f} > {MAX_CONDITION:g}): "
+                                         "two of the moves look alike in both cameras")
+    full = jacobian(moves, vectors)
+    return Calibration(full[:3], full, np.asarray(moves, float), np.asarray(vectors, float), c)
+
+
+def updated(cal: Calibration, move, seen) -> Calibration:
+    """*cal* corrected by one observed motion (Broyden's rank-one update): J m now gives *seen* for *move*.
+
+    Only J's response along *move* changes.  An m3-only move replaces J's third column by what the hand's
+    vertical motion looks like here; perspective turns the image of a vertical line by a few degrees
+    across the view, which over the last descent would be millimetres (§9.2 proposes updating J on the run).
+    """
+    m = np.asarray(move, dtype=float)
+    n = float(m @ m)
+    if n < 1e-12:
+        return cal
+    full = cal.full + np.outer(np.asarray(seen, dtype=float) - cal.full @ m, m) / n
+    return Calibration(full[:3], full, cal.moves, cal.vectors, cal.condition)
+
+
+@behaviour(
+    "calibrate",
+    objective="Find the approximate map J between hand motion and image motion: move each motor a little, "
+              "observe the three image vectors, and solve for J (equation 5.6).",
+    params=(param("hand", "value", doc="StereoHand: the fingertips before the moves"),),
+    assumptions=("the map is linear over the working area of one pick (§5.2)", "the cameras do not move",
+                 "the hand stays in view of both cameras for small motor moves"),
+    uses=("hand-move-motors", "locate-hand-stereo"),
+    failures=("J is ill-conditioned", "a calibration move does not show in the images"),
+    requires=("hand-empty", "camera-sees-hand"), ensures=("J-valid",),
+    knows=("size: the calibration moves, a few degrees and mm", "threshold: the largest condition number of J"),
+    senses=("stereo-cameras",), coupling=("closed-loop", "each calibration move", "three independent moves seen"),
+    section="§5.2, §7.4, appendix A", family=FAMILY, level="ground",
+    returns="(Calibration, StereoHand after the moves)",
+)
+def calibrate(ctx, hand: StereoHand):
+    motor_arm(ctx, "calibrate")
+    moves, vectors = [], []
+    for axis, step in enumerate(STEPS):
+        for _ in range(MAX_DOUBLINGS + 1):
+            dm = np.zeros(3)
+            dm[axis] = step
+            ctx.call("hand-move-motors", *dm)
+            after = ctx.call("locate-hand-stereo", hand, None)
+            dp = after.image - hand.image
+            hand = after
+            if float(np.linalg.norm(dp[:3])) >= MIN_SHIFT:
+                break
+            step *= 2.0
+        else:
+            raise ModuleFailure("calibrate", f"moving motor m{axis + 1} by {step / 2:g} showed only "
+                                             f"{np.linalg.norm(dp[:3]):.1f} px in the images")
+        moves.append(dm)
+        vectors.append(dp)
+    return estimate(np.array(moves), np.array(vectors)), hand

@@ -1,0 +1,79 @@
+"""``pick``: pick up a block with two uncalibrated cameras (thesis §5.3.2, §7.4, appendix A).
+
+    find-hand-stereo; calibrate
+    hand-move-above-stereo(p); hand-move-down-half-stereo(p); hand-move-above-stereo(p)
+    edge = choose one camera and get a block edge; hand-rotate-to-parallel(edge)
+    z = vertical distance between hand and block
+    open-fingers; hand-move-down(z); close-fingers; hand-move-up
+
+The last descent is blind: "when the hand is close to the block there will
+be an occlusion between the fingertips and the block" (§5.3.2), and "the
+vertical distance between the hand and the block can be sufficiently
+approximated by using the calibration matrix".  z is m3's component of
+J⁻¹ x, x the image vector from the tool point to the block's centroid: the
+tool point ends at the block's centre, between the fingers.  ``pick`` knows
+neither the hand's height nor the block's (§5.6): less than chapter 4's
+``hand-approach``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from somass.modules.stereo.design import CAMERAS, FAMILY
+from somass.modules.stereo.devices import motor_arm
+from somass.modules.stereo.servo import error
+from somass.modules.stereo.views import BlockHandle, StereoServo
+from somass.registry import ModuleFailure, behaviour, param
+
+#: Degrees: beyond this an m3 motion's image leans from the image vertical in a camera, and "move above,
+#: then down half" no longer decouples (§7.4: the vertical axis within about ±10°, plus the cameras' own
+#: roll and perspective, a few degrees).
+LEAN_LIMIT = 15.0
+
+
+@behaviour(
+    "pick",
+    objective="Pick up block p: find the hand, calibrate, servo above, down half, above again, turn parallel "
+              "on one camera, then blind down by the z J gives, close, and back up.",
+    params=(param("p", "handle", "in", "the block, a handle from get-three-blocks"),),
+    assumptions=("the hand is empty, above the working area and in view of both cameras",
+                 "the robot's vertical axis is within about ±10° of vertical (§7.4)",
+                 "the block has not moved since get-three-blocks saw it", "the cameras do not move"),
+    uses=("find-hand-stereo", "calibrate", "hand-move-above-stereo", "hand-move-down-half-stereo",
+          "hand-rotate-to-parallel-fixed", "locate-hand-stereo", "find-block-stereo", "hand-move-motors",
+          "open-fingers", "close-fingers"),
+    failures=("the vertical axis leans beyond what move-above-then-down-half tolerates",
+              "the fingers closed on nothing", "(and its callees': J ill-conditioned, the servo not converging, "
+                                               "a block not seen in both cameras)"),
+    ensures=("part-in-hand", "J-valid"), breaks=("hand-empty",),
+    knows=(), senses=("stereo-cameras", "camera", "finger-sensor"),
+    coupling=("closed-loop", "each servo move", "the hand is above the block, then the blind grasp"),
+    section="§5.3.2, §5.6, §7.4, appendix A", family=FAMILY,
+)
+def pick(ctx, p):
+    if not isinstance(p, BlockHandle):
+        raise ModuleFailure("pick", f"{p!r} is not a block handle (write it with get-three-blocks)")
+    arm = motor_arm(ctx, "pick")
+    hand = ctx.call("find-hand-stereo")
+    cal, hand = ctx.call("calibrate", hand)
+    for cam in CAMERAS:
+        if cal.lean(cam) > LEAN_LIMIT:
+            raise ModuleFailure("pick", f"the hand's vertical axis leans {cal.lean(cam):.0f}° from the vertical in "
+                                        f"the {cam} camera (at most {LEAN_LIMIT:g}° for move-above-then-down-half)")
+    servo = StereoServo(hand, cal)
+    ctx.call("hand-move-above-stereo", p, servo)
+    down = ctx.call("hand-move-down-half-stereo", p, servo)
+    ctx.call("hand-move-above-stereo", p, servo)
+    ctx.call("hand-rotate-to-parallel-fixed", p, servo)
+    z = float((cal.Jinv @ error(ctx, p, servo)[:3])[2])
+    if z >= 0.0:
+        raise ModuleFailure("pick", "the block is not below the hand (J⁻¹ says up)")
+    ctx.call("open-fingers")
+    ctx.call("hand-move-motors", 0.0, 0.0, z)
+    if not ctx.call("close-fingers"):
+        ctx.call("open-fingers")
+        ctx.call("hand-move-motors", 0.0, 0.0, -(z + down))
+        raise ModuleFailure("pick", f"the fingers closed on nothing (block {p.index})")
+    ctx.call("hand-move-motors", 0.0, 0.0, -(z + down))
+    arm.wait()
+    return servo

@@ -1,0 +1,78 @@
+"""Seeing the fingertips and the blocks in both cameras (thesis §5.4, chapter 8).
+
+"The basic vision processing is similar to that described in chapter 4"
+(§5.4): binary pictures and blobs.  The fingertips are the white blobs (the
+hand is black, the cloth black, the wood reddish); the blocks are the
+wooden blobs.  Edges of a block's outline within ±15° of the image vertical
+are its vertical edges (§5.4); the others in the outline's upper part are
+the top face's far edges, which ``hand-rotate-to-parallel-fixed`` aligns the
+fingers with.  Pure functions of frames: the modules grab them.
+"""
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from somass.modules.single.views import white
+from somass.modules.stereo.design import MIN_BLOCK_AREA, MIN_TIP_AREA, WHITE_LEVEL, WOOD_CLOSING, WOOD_REDNESS
+from somass.vision.blobs import Blob, find_blobs
+
+VERTICAL_TOL = 15.0     #: degrees from the image vertical of a block's vertical edges (§5.4)
+MIN_EDGE = 12.0         #: pixels: shorter outline edges are noise (§5.4: "rejected by examining their length")
+OUTLINE_EPS = 2.0       #: pixels: the polygon approximating a block's outline keeps within this of it
+
+
+def wood_mask(bgr: np.ndarray) -> np.ndarray:
+    red = bgr[..., 2].astype(np.int16) - bgr[..., 0].astype(np.int16)
+    m = (red > WOOD_REDNESS).astype(np.uint8)
+    return cv2.morphologyEx(m, cv2.MORPH_CLOSE, np.ones((WOOD_CLOSING, WOOD_CLOSING), np.uint8))
+
+
+def wood_blobs(bgr: np.ndarray) -> list[Blob]:
+    """The blocks seen in a colour frame, left to right."""
+    return sorted(find_blobs(wood_mask(bgr), min_area=MIN_BLOCK_AREA), key=lambda b: b.centroid[0])
+
+
+def white_blobs(bgr: np.ndarray) -> list[Blob]:
+    """The white blobs (fingertips) of a colour frame, largest first."""
+    w = white(bgr)
+    return find_blobs((w > WHITE_LEVEL).astype(np.uint8), w, min_area=MIN_TIP_AREA)
+
+
+def nearest(blobs: list[Blob], at, within: float) -> Blob | None:
+    """The blob whose centroid is nearest *at*, if within *within* pixels."""
+    best = min(blobs, key=lambda b: math.dist(b.centroid, at), default=None)
+    return best if best is not None and math.dist(best.centroid, at) <= within else None
+
+
+def outline(bgr: np.ndarray, blob: Blob) -> np.ndarray:
+    """The polygon (N×2 pixels) of the wooden region *blob* is."""
+    x, y, w, h = blob.bbox
+    m = wood_mask(bgr)[y:y + h, x:x + w]
+    contours, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    if not contours:
+        return np.zeros((0, 2))
+    c = max(contours, key=cv2.contourArea)
+    poly = cv2.approxPolyDP(c, OUTLINE_EPS, True).reshape(-1, 2).astype(float)
+    return poly + np.array([x, y], dtype=float)
+
+
+def top_edges(poly: np.ndarray, centroid) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The outline's edges that are the top face's far edges: long enough, not vertical, above the centroid."""
+    out = []
+    n = len(poly)
+    for i in range(n):
+        a, b = poly[i], poly[(i + 1) % n]
+        d = b - a
+        length = float(np.hypot(*d))
+        if length < MIN_EDGE:
+            continue
+        off_vertical = math.degrees(math.atan2(abs(d[0]), abs(d[1])))
+        if off_vertical < VERTICAL_TOL:
+            continue
+        if 0.5 * (a[1] + b[1]) >= centroid[1]:
+            continue
+        out.append((a, b))
+    return sorted(out, key=lambda e: -float(np.hypot(*(e[1] - e[0]))))

@@ -1,0 +1,101 @@
+"""Servoing the hand on the image error through J⁻¹ (thesis §5.2, §5.3.1, §7.4).
+
+``hand-move-above-stereo``: "x = vector from hand to block p; v = Jinv * x;
+hand-move(v.x) ;; no vertical motion; until no movement" (§7.4).  The
+vertical component dropped is m3's: the hand ends above the block along
+the line an m3 motion makes, so a leaning vertical axis is compensated
+(J's third column has the lean in it), as long as the decoupling of the
+horizontal and vertical motions holds (§7.4: within about ±10°).
+``hand-move-down-half-stereo``: v = J⁻¹ x, and m3 moves by half of v's
+m3 component; the image motion it makes becomes J's m3 column there
+(:func:`~somass.modules.stereo.calibrate.updated`), so the next
+hand-move-above-stereo aligns the hand along the vertical as it looks above
+the block, not as it looked where ``calibrate`` ran.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from somass.modules.stereo.calibrate import updated
+from somass.modules.stereo.design import FAMILY
+from somass.modules.stereo.views import BlockHandle, StereoServo
+from somass.registry import ModuleFailure, behaviour, param
+
+STOP_PX = 0.6          #: pixels: a horizontal step whose predicted image motion is smaller is "no movement"
+MAX_MOVES = 12         #: hand-move-above-stereo gives up after this many moves
+#: A servo step is cut to this share of the image error's length when J⁻¹ asks for more than the
+#: step limit in one go (a move far from where J was made is not linear)
+MAX_STEP_PX = 250.0
+
+
+def error(ctx, block: BlockHandle, servo: StereoServo, expect=None) -> np.ndarray:
+    """The image error (x_L, x_R, y_L, y_R), block minus hand, with the hand found again.
+
+    *expect* is the image change the last move should have made (J's prediction), to find the tips by.
+    """
+    servo.hand = ctx.call("locate-hand-stereo", servo.hand, expect)
+    return ctx.call("find-block-stereo", block) - servo.hand.image
+
+
+@behaviour(
+    "hand-move-above-stereo",
+    objective="Move the hand above the block, no vertical motion: v = J⁻¹ x of the image vector from hand "
+              "to block, move by v's horizontal part, until no movement.",
+    params=(param("p", "value", doc="BlockHandle: the block"), param("servo", "value", doc="StereoServo (J, hand)")),
+    assumptions=("J is valid near the hand (made nearby, the cameras unmoved)",
+                 "the hand's vertical axis is within about ±10° of vertical (§7.4)",
+                 "hand and block stay apart in both images"),
+    uses=("locate-hand-stereo", "find-block-stereo", "hand-move-motors"),
+    failures=("the servo does not converge",),
+    requires=("J-valid", "camera-sees-hand", "hand-empty"),
+    knows=("threshold: no movement is a step under a pixel",), senses=("stereo-cameras",),
+    coupling=("closed-loop", "each move (look and move)", "the next move would shift the image under a pixel"),
+    section="§5.3, §7.4, appendix A", family=FAMILY, level="ground",
+    returns="the moves made",
+)
+def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
+    expect = None
+    for moves in range(MAX_MOVES + 1):
+        x = error(ctx, p, servo, expect)
+        v = servo.cal.Jinv @ x[:3]
+        v[2] = 0.0
+        seen = servo.cal.full @ v
+        shift = float(np.linalg.norm(seen[:3]))
+        if shift < STOP_PX:
+            return moves
+        if moves == MAX_MOVES:
+            break
+        if shift > MAX_STEP_PX:
+            v *= MAX_STEP_PX / shift
+        ctx.call("hand-move-motors", float(v[0]), float(v[1]), 0.0)
+        expect = servo.cal.full @ v
+        servo.moves += 1
+    raise ModuleFailure("hand-move-above-stereo", f"the servo did not converge in {MAX_MOVES} moves "
+                                                  f"(still {shift:.1f} px to go; J: condition {servo.cal.condition:.1f})")
+
+
+@behaviour(
+    "hand-move-down-half-stereo",
+    objective="Move the hand down half the height between hand and block: v = J⁻¹ x, m3 by v.z / 2.",
+    params=(param("p", "value", doc="BlockHandle: the block"), param("servo", "value", doc="StereoServo (J, hand)")),
+    assumptions=("the hand is above the block (hand-move-above-stereo)", "J is valid"),
+    uses=("locate-hand-stereo", "find-block-stereo", "hand-move-motors"),
+    failures=("the block is not below the hand",),
+    requires=("J-valid", "camera-sees-hand"),
+    senses=("stereo-cameras",), coupling="sense-once",
+    section="§5.3.1, §7.4, appendix A", family=FAMILY, level="ground",
+    returns="the m3 motion made",
+)
+def hand_move_down_half_stereo(ctx, p: BlockHandle, servo: StereoServo) -> float:
+    v = servo.cal.Jinv @ error(ctx, p, servo)[:3]
+    if v[2] >= 0.0:
+        raise ModuleFailure("hand-move-down-half-stereo", "the block is not below the hand (J⁻¹ says up)")
+    dz = 0.5 * float(v[2])
+    before = servo.hand.image
+    move = np.array([0.0, 0.0, dz])
+    ctx.call("hand-move-motors", *move)
+    servo.hand = ctx.call("locate-hand-stereo", servo.hand, servo.cal.full @ move)
+    # what the descent looked like is J's vertical column here, above the block (perspective, §9.2)
+    servo.cal = updated(servo.cal, move, servo.hand.image - before)
+    servo.moves += 1
+    return dz
