@@ -6,6 +6,13 @@ Contact is pymunk on the table plane:
   silently become its hull);
 * friction with the table is a pivot joint and a gear joint to the static
   body with ``max_bias = 0`` and ``max_force = μ·m·g`` (not ``space.damping``);
+* a part resting on other parts is held by friction to *them*, not to the
+  table: one pivot joint per contact patch to the supporting body, carrying
+  the patch's share (by area) of the weight at μ of wood on wood, and one gear
+  joint per supporter.  Pushed from below, it rides along; pushed itself, it
+  slides over its supports, and they feel the reaction.  The normal force a
+  part's friction carries is its *load*: its own weight and the shares of
+  everything resting on it (:meth:`Bodies._refresh_friction`);
 * shape filters per z-level: a cube collides only with what shares its level,
   so stacked parts slide over each other unless their cubes meet.
 
@@ -22,6 +29,7 @@ import pymunk
 
 from sim.config import Physics
 from sim.part import Part
+from sim.support import Contact
 
 #: Contact levels there are: pymunk shape filters have 32 category bits, one kept spare.
 MAX_LEVELS = 31
@@ -55,6 +63,9 @@ class Bodies:
     _pcache: dict[str, tuple[float, int]]
     _awake: set[str]
     _moved: set[str]
+    _support: dict[str, tuple[Contact, ...]]
+    _friction: dict[str, list[tuple[pymunk.Constraint, str | None, float, float]]]
+    surfaces: list  # sim.support.Surface, made by sim.settle
 
     def _init_bodies(self) -> None:
         self.space = pymunk.Space()
@@ -64,8 +75,12 @@ class Bodies:
         self._pcache = {}      # per part in the space: reach (mm), level mask
         self._awake = set()    # parts that may move this step
         self._moved = set()    # parts pushed since the world last came to rest
+        self._support = {}     # per part in the space: the patches it rests on (sim.support.Contact)
+        # per part in the space: its friction joints, each (joint, supporting part or None for a
+        # surface, μ, share): max_force = μ · load · g · share (share carries spin_lever for a gear)
+        self._friction = {}
 
-    def _add_body(self, p: Part) -> None:
+    def _add_body(self, p: Part, contacts: tuple[Contact, ...] = ()) -> None:
         ph = self.physics
         body = pymunk.Body()
         body.position = (p.x, p.y)
@@ -85,12 +100,109 @@ class Bodies:
             levels |= sh.filter.categories
         reach = max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * 0.75
         self._pcache[p.name] = (reach, levels)
-        self.space.add(*self._table_friction(p, body))
         self._bodies[p.name] = body
+        self._support[p.name] = tuple(contacts)
+        self._attach_friction(p.name)
         self._awake.add(p.name)
 
-    def _table_friction(self, p: Part, body: pymunk.Body) -> list[pymunk.Constraint]:
-        """Friction with what *p* rests on, as joints to the static body.
+    def _on_parts(self, name: str) -> bool:
+        """Whether *name* rests (at least partly) on another part rather than only on surfaces."""
+        return any(c.supporter in self._bodies for c in self._support.get(name, ()))
+
+    def _attach_friction(self, name: str) -> None:
+        """Make *name*'s friction joints to what it rests on now (its old ones must be gone)."""
+        p, body = self.parts[name], self._bodies[name]
+        if self._on_parts(name):
+            joints = self._support_friction(p, body, self._support[name])
+        else:
+            joints = self._table_friction(p, body)
+        self.space.add(*(j for j, _, _, _ in joints))
+        self._friction[name] = joints
+
+    def _detach_friction(self, name: str) -> None:
+        """Take *name*'s friction joints out of the space (those still in it)."""
+        body = self._bodies.get(name)
+        for j, sup, _, _ in self._friction.pop(name, []):
+            if sup is None or self._bodies.get(sup) is j.a:
+                if body is not None and j.b is body:
+                    self.space.remove(j)
+
+    def _support_friction(self, p: Part, body: pymunk.Body, contacts: tuple[Contact, ...]):
+        """Friction with the parts (and surfaces) *p* rests on: a pivot joint per contact patch.
+
+        Each patch carries the share of *p*'s load its area is of the whole
+        contact area, at μ of wood on wood where the supporter is a part and
+        of wood on cloth where it is a surface; the pivot joins the two bodies
+        at the patch's centre, so the friction resists their relative sliding
+        there and the supporter feels the reaction.  A gear joint per supporter
+        resists relative spinning with that supporter's share (``spin_lever``,
+        as for the table).  A supporter not in the space yet (a world still
+        being built) is taken as the table until :meth:`_refresh_friction`.
+        """
+        ph = self.physics
+        total = sum(c.area for c in contacts)
+        joints: list[tuple[pymunk.Constraint, str | None, float, float]] = []
+        shares: dict[str | None, float] = {}
+        mus: dict[str | None, float] = {}
+        for c in contacts:
+            sup = c.supporter if c.supporter in self._bodies else None
+            other = self._bodies[sup] if sup is not None else self.space.static_body
+            mu = ph.mu_part if sup is not None else ph.mu_table
+            share = c.area / total
+            a = other.world_to_local((c.x, c.y)) if sup is not None else (0.0, 0.0)
+            pivot = pymunk.PivotJoint(other, body, a, body.world_to_local((c.x, c.y)))
+            pivot.max_bias = 0.0
+            joints.append((pivot, sup, mu, share))
+            shares[sup] = shares.get(sup, 0.0) + share
+            mus[sup] = mu
+        for sup, share in shares.items():
+            other = self._bodies[sup] if sup is not None else self.space.static_body
+            gear = pymunk.GearJoint(other, body, 0.0, 1.0)
+            gear.max_bias = 0.0
+            joints.append((gear, sup, mus[sup], share * ph.spin_lever))
+        m = p.mass
+        for j, _, mu, share in joints:
+            j.max_force = mu * m * ph.gravity * share
+        return joints
+
+    def _refresh_friction(self) -> None:
+        """After the supports changed: every part held by what it rests on now, at its load.
+
+        A part whose supporter was taken out of the space (grasped, dropped
+        again) lost the joints to it with it; it gets new ones.  Then the
+        loads: a part's friction carries its own weight and the shares of the
+        parts resting on it (found top down), so a support under a pushed
+        rider is held to the table by both weights.
+        """
+        for name in list(self._bodies):
+            joints = self._friction.get(name)
+            stale = joints is None or any(sup is not None and self._bodies.get(sup) is not j.a
+                                          for j, sup, _, _ in joints)
+            if not stale and self._on_parts(name) and any(sup is None for _, sup, _, _ in joints):
+                stale = True   # it was attached to the table while its supporter was not yet in the space
+            if stale:
+                self._detach_friction(name)
+                self._attach_friction(name)
+        load = {n: self.parts[n].mass for n in self._bodies}
+        for name in sorted(self._bodies, key=lambda n: -self.parts[n].bottom):
+            contacts = [c for c in self._support.get(name, ()) if c.supporter in self._bodies]
+            total = sum(c.area for c in self._support.get(name, ()))
+            for c in contacts:
+                load[c.supporter] += load[name] * c.area / total
+        ph = self.physics
+        for name, joints in self._friction.items():
+            m = load[name]
+            if len(joints) and joints[0][1] is None and not self._on_parts(name):
+                n = len(joints) - 1
+                for j, _, mu, share in joints[:-1]:
+                    j.max_force = mu * m * ph.gravity / n
+                joints[-1][0].max_force = mu * m * ph.gravity * ph.spin_lever
+                continue
+            for j, _, mu, share in joints:
+                j.max_force = mu * m * ph.gravity * share
+
+    def _table_friction(self, p: Part, body: pymunk.Body):
+        """Friction with the table (or the regrasp table) *p* rests on, as joints to the static body.
 
         A pivot joint per bottom cube, at that cube's centre, each carrying its
         share of μ·m·g (max_bias = 0: it only resists sliding, never pulls
@@ -104,23 +216,34 @@ class Bodies:
         m = p.mass
         kmin = min(k for _, _, k in p.cells)
         feet = [(i, j) for i, j, k in p.cells if k == kmin]
-        joints: list[pymunk.Constraint] = []
+        joints: list[tuple[pymunk.Constraint, str | None, float, float]] = []
         for (i, j) in feet:
             pivot = pymunk.PivotJoint(self.space.static_body, body, (0, 0), (p.cube * i, p.cube * j))
             pivot.max_bias = 0.0
             pivot.max_force = ph.mu_table * m * ph.gravity / len(feet)
-            joints.append(pivot)
+            joints.append((pivot, None, ph.mu_table, 1.0 / len(feet)))
         gear = pymunk.GearJoint(self.space.static_body, body, 0.0, 1.0)
         gear.max_bias = 0.0
         gear.max_force = ph.mu_table * m * ph.gravity * ph.spin_lever
-        joints.append(gear)
+        joints.append((gear, None, ph.mu_table, ph.spin_lever))
         return joints
 
     def _remove_body(self, name: str) -> None:
-        body = self._bodies.pop(name, None)
+        """Take *name* out of the space, with its friction joints and the joints of what rests on it."""
+        body = self._bodies.get(name)
+        if body is None:
+            return
+        # The joints still in the space that hold this body: its own (those to a supporter taken out
+        # before it went with that supporter) and those of the parts resting on it.
+        live = [j for j, sup, _, _ in self._friction.get(name, []) if sup is None or self._bodies.get(sup) is j.a]
+        for rider, joints in self._friction.items():
+            if rider != name:
+                live.extend(j for j, sup, _, _ in joints if sup == name and j.a is body)
+        del self._bodies[name]
         self._pcache.pop(name, None)
-        if body is not None:
-            self.space.remove(*body.constraints, *body.shapes, body)
+        self._support.pop(name, None)
+        self._friction.pop(name, None)
+        self.space.remove(*live, *body.shapes, body)
 
     def _sync_parts(self) -> None:
         """Mirror the awake bodies' poses into the parts (pymunk is the truth while they move)."""

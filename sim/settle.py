@@ -51,6 +51,7 @@ class Settling:
     _bodies: dict[str, pymunk.Body]
     _pcache: dict[str, tuple[float, int]]
     _moved: set[str]
+    _support: dict  # per part, the sim.support.Contact patches it rests on (sim.contact)
 
     def _init_surfaces(self) -> None:
         self.surfaces = [Surface("table", 0.0)]
@@ -65,6 +66,7 @@ class Settling:
         return [o for n, o in self.parts.items() if n != name and n != self.held]
 
     def _drop(self, p: Part, cause: str) -> None:
+        """Drop *p* onto what is below it (toppling it while it is not stable) and hold it there by friction."""
         self._remove_body(p.name)
         for _ in range(MAX_TOPPLES):
             s = settle(p, self._others(p.name), self.surfaces)
@@ -76,11 +78,18 @@ class Settling:
             self.events.append(Event(self.now, "topple", p.name, (px, py, p.bottom),
                                      f"{cause}: centre of mass off its support on {on}"))
         else:
-            p.z = settle(p, self._others(p.name), self.surfaces).z
-        self._add_body(p)
+            s = settle(p, self._others(p.name), self.surfaces)
+            p.z = s.z
+        self._add_body(p, s.contacts)
+        self._refresh_friction()
 
     def _resettle(self, names, cause: str) -> None:
-        """Drop again, lowest first, each of *names* no longer resting where it is."""
+        """Drop again, lowest first, each of *names* no longer resting where it is.
+
+        A part still resting where it is, on parts, takes up the patches it
+        rests on now (it may have slid from one support onto another), and its
+        friction joints are made again there.
+        """
         for name in sorted(names, key=lambda n: self.parts[n].bottom):
             if name not in self._bodies:
                 continue
@@ -88,6 +97,11 @@ class Settling:
             st = settle(p, self._others(name), self.surfaces)
             if abs(st.z - p.z) > RESETTLE or not st.stable:
                 self._drop(p, cause=cause)
+            elif self._on_parts(name) or any(c.supporter in self._bodies for c in st.contacts):
+                self._detach_friction(name)
+                self._support[name] = st.contacts
+                self._attach_friction(name)
+        self._refresh_friction()
 
     def _resettle_all(self, cause: str) -> None:
         self._resettle(list(self._bodies), cause)

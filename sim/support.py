@@ -38,6 +38,21 @@ class Surface:
 
 
 @dataclass(frozen=True)
+class Contact:
+    """One patch where a resting part touches what holds it up: the supporter, the area, its centre.
+
+    Friction acts over these patches (:mod:`sim.contact`): a part resting on
+    another is held by friction to that part, not to the table, and carries
+    its share of the weight there in proportion to the patch's area.
+    """
+
+    supporter: str   #: a surface's name or a part's
+    area: float      #: mm²
+    x: float         #: centre of the patch (mm, world)
+    y: float
+
+
+@dataclass(frozen=True)
 class Settled:
     """Where a dropped part comes to rest and whether it stays there."""
 
@@ -46,13 +61,22 @@ class Settled:
     stable: bool
     com: np.ndarray               #: its centre of mass (x, y)
     supporters: tuple[str, ...]   #: names of what it rests on
+    contacts: tuple[Contact, ...] = ()  #: the patches it rests on, cube by cube
 
 
-def _overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+def _overlap(a: np.ndarray, b: np.ndarray) -> tuple[float, np.ndarray] | None:
     area, poly = cv2.intersectConvexConvex(a.astype(np.float32), b.astype(np.float32))
     if area <= 1e-3 or poly is None:
         return None
-    return poly.reshape(-1, 2).astype(float)
+    return float(area), poly.reshape(-1, 2).astype(float)
+
+
+def _centroid(poly: np.ndarray) -> np.ndarray:
+    """The centre of area of a convex polygon (its vertex mean is not, where a vertex repeats)."""
+    m = cv2.moments(poly.astype(np.float32))
+    if abs(m["m00"]) < 1e-9:
+        return poly.mean(axis=0)
+    return np.array([m["m10"] / m["m00"], m["m01"] / m["m00"]])
 
 
 def settle(part: Part, others: list[Part], surfaces: list[Surface]) -> Settled:
@@ -60,41 +84,43 @@ def settle(part: Part, others: list[Part], surfaces: list[Surface]) -> Settled:
     centres = part.cube_centres()
     half = part.cube / 2.0
     bottoms = centres[:, 2] - half
-    # Candidate supporters per cube: (top height, outline, name).
-    cands: list[list[tuple[float, np.ndarray, str]]] = []
+    # Candidate supporters per cube: (top height, outline, name, area).
+    cands: list[list[tuple[float, np.ndarray, str, float]]] = []
     other_feet = [(o, o.cube_centres(), [o.footprint(i) for i in range(len(o.cells))]) for o in others]
     for i in range(len(part.cells)):
         fp = part.footprint(i)
-        lst: list[tuple[float, np.ndarray, str]] = []
+        lst: list[tuple[float, np.ndarray, str, float]] = []
         for s in surfaces:
             if s.top > bottoms[i] + PENETRATION_TOL:
                 continue
             if s.outline is None:
-                lst.append((s.top, fp, s.name))
+                lst.append((s.top, fp, s.name, part.cube * part.cube))
             else:
-                patch = _overlap(fp, s.outline)
-                if patch is not None:
-                    lst.append((s.top, patch, s.name))
+                hit = _overlap(fp, s.outline)
+                if hit is not None:
+                    lst.append((s.top, hit[1], s.name, hit[0]))
         for o, oc, feet in other_feet:
             for j, ofp in enumerate(feet):
                 top = oc[j, 2] + o.cube / 2.0
                 if top > bottoms[i] + PENETRATION_TOL:
                     continue
-                patch = _overlap(fp, ofp)
-                if patch is not None:
-                    lst.append((top, patch, o.name))
+                hit = _overlap(fp, ofp)
+                if hit is not None:
+                    lst.append((top, hit[1], o.name, hit[0]))
         cands.append(lst)
-    drops = [bottoms[i] - max((t for t, _, _ in c), default=-math.inf) for i, c in enumerate(cands)]
+    drops = [bottoms[i] - max((t for t, _, _, _ in c), default=-math.inf) for i, c in enumerate(cands)]
     d = min(drops)
     if not math.isfinite(d):  # nothing below at all: rest on the floor at z = 0
         d = float(bottoms.min())
-    patches, names = [], set()
+    patches, names, contacts = [], set(), []
     for i, c in enumerate(cands):
         new_bottom = bottoms[i] - d
-        for t, patch, name in c:
+        for t, patch, name, area in c:
             if abs(new_bottom - t) <= CONTACT_TOL:
                 patches.append(patch)
                 names.add(name)
+                mid = _centroid(patch)
+                contacts.append(Contact(name, area, float(mid[0]), float(mid[1])))
     com = part.centre_of_mass()[:2]
     if patches:
         pts = np.vstack(patches).astype(np.float32)
@@ -103,7 +129,8 @@ def settle(part: Part, others: list[Part], surfaces: list[Surface]) -> Settled:
         stable = inside >= -1e-6
     else:
         hull, stable = np.zeros((0, 2)), False
-    return Settled(z=part.z - d, hull=hull, stable=bool(stable), com=com, supporters=tuple(sorted(names)))
+    return Settled(z=part.z - d, hull=hull, stable=bool(stable), com=com, supporters=tuple(sorted(names)),
+                   contacts=tuple(contacts))
 
 
 def _nearest_on_hull(hull: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
