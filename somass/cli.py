@@ -70,7 +70,8 @@ def _fail_output(exc: OSError) -> None:
 @cli.command("check")
 @click.argument("paths", nargs=-1, type=click.Path())
 @click.option("--cell", "cell", default=None,
-              help="Cell file or bundled cell name whose names seed the symbol table (default: the default cell).")
+              help="Cell file or bundled cell name whose names seed the symbol table (default: a bundled plan's "
+                   "own cell, from the index, else the default cell).")
 @click.option("--json", "as_json", is_flag=True, help="Print the diagnostics as JSON.")
 @click.option("-q", "--quiet", is_flag=True, help="Print only problems.")
 @click.option("--strict", is_flag=True, help="Make warnings (a call whose assumed world nothing establishes) errors.")
@@ -109,8 +110,19 @@ def check_cmd(paths: tuple[str, ...], cell: str | None, as_json: bool, quiet: bo
         click.echo(f"error: {exc}", err=True)
         raise SystemExit(EXIT_BAD_INPUT)
     report, problems = [], 0
+    from pathlib import Path
+
+    from somass.data import plan_entry
+    own: dict[str, object] = {}
     for f in files:
-        diags = check_file(f, registry, names, world=True)
+        plan_cell = plan_entry(Path(f)).cell if cell is None else None   # a bundled plan's own cell (the index)
+        if plan_cell is not None and plan_cell not in own:
+            try:
+                own[plan_cell] = load_cell_names(_data_path("cell", plan_cell))
+            except PlanError as e:
+                click.echo(str(e), err=True)
+                raise SystemExit(EXIT_BAD_INPUT)
+        diags = check_file(f, registry, own[plan_cell] if plan_cell is not None else names, world=True)
         if strict:
             diags = [dataclasses.replace(d, severity="error") for d in diags]
         problems += sum(1 for d in diags if d.severity == "error")
@@ -364,8 +376,10 @@ def show_cmd(shape: str, k: int, output: str) -> None:
               help="The cell file or bundled cell name with the parts' presentations (default: the default cell).")
 @click.option("--strict-clearance", is_flag=True, default=False,
               help="No finger beside a placed cube at the put-down (no finger gaps; declines the Soma cube).")
+@click.option("--pat", is_flag=True, default=False,
+              help="Pat the finished figure together (zpat, §4.1.2) and score it unpadded.")
 def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_path: str | None,
-             strict_clearance: bool) -> None:
+             strict_clearance: bool, pat: bool) -> None:
     """Plan the assembly of SHAPE: cover, stable order, grasps, regrasps, padding (§4.1.2); write the plan."""
     from somass.atomic import OutputError, check_parent, write_text
     from somass.planner.cellfile import CellFileError, load_planner_cell
@@ -390,7 +404,7 @@ def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_p
             raise SystemExit(EXIT_BAD_INPUT)
         click.echo(f"{shape}: no buildable plan for {fig.name}: {res.explain()}", err=True)
         raise SystemExit(EXIT_FAILED)
-    text = emit(res.plan, acquire=acquire, source=shape)
+    text = emit(res.plan, acquire=acquire, source=shape, pat=pat)
     if output is None:
         click.echo(text, nl=False)
         return

@@ -22,6 +22,11 @@ from somass.run import RunError, prepare
 PLANS = sorted(data.items("plan"))
 SHAPES = sorted(data.items("shape"))
 CELLS = sorted(data.items("cell"))
+#: Chapter 5's stereo cell and its plan go only with each other: the cell has no b1.get ... b7.get and
+#: its arm is the RTX in motor coordinates; the plan needs the cell's place and view (docs/stereo.md).
+STEREO = {"stack-blocks": "stereo"}
+PLANS4 = [p for p in PLANS if p not in STEREO]
+CELLS4 = [c for c in CELLS if c not in STEREO.values()]
 
 
 @pytest.fixture(autouse=True)
@@ -41,9 +46,9 @@ def invoke(*args):
 
 def test_the_bundle_is_what_the_checkout_ships():
     root = Path(__file__).resolve().parents[1] / "plans"
-    assert PLANS == ["chair", "plan56", "plan56-reach"]
+    assert PLANS == ["chair", "plan56", "plan56-reach", "stack-blocks"]
     assert SHAPES == sorted(p.stem for p in (root / "shapes").glob("*.shape"))
-    assert CELLS == ["default", "reach"]
+    assert CELLS == ["default", "reach", "stereo"]
     assert data.default_cell().name == "default.toml"
     assert data.plan_entry(data.items("plan")["plan56"]) == data.PlanEntry(shape="chair", cell="default")
 
@@ -90,7 +95,7 @@ def test_plan_takes_every_bundled_shape(shape, decoy_folder):
     assert "; somass-target:" in (decoy_folder / "p.txt").read_text()
 
 
-@pytest.mark.parametrize("cell", CELLS)
+@pytest.mark.parametrize("cell", CELLS4)
 def test_plan_takes_every_bundled_cell(cell, decoy_folder):
     r = invoke("plan", "chair", "--cell", cell, "--acquire", "reach")
     assert r.exit_code == 0, r.output
@@ -111,9 +116,9 @@ def test_check_without_paths_checks_the_bundled_plans_never_the_decoy(decoy_fold
     assert sorted(Path(p["path"]).stem for p in json.loads(r.output)["plans"]) == PLANS
 
 
-@pytest.mark.parametrize("cell", CELLS)
-def test_check_takes_every_bundled_cell(cell):
-    r = invoke("check", "plan56", "--cell", cell)
+@pytest.mark.parametrize("plan, cell", [("plan56", c) for c in CELLS4] + list(STEREO.items()))
+def test_check_takes_every_bundled_cell(plan, cell):
+    r = invoke("check", plan, "--cell", cell)
     assert r.exit_code == 0, r.output
 
 
@@ -124,15 +129,14 @@ def test_render_takes_every_bundled_cell(cell, decoy_folder):
     assert (decoy_folder / "r.png").stat().st_size > 1000
 
 
-@pytest.mark.parametrize("cell", CELLS)
+@pytest.mark.parametrize("cell", CELLS4)
 def test_reach_accuracy_takes_every_bundled_cell(cell):
     r = invoke("experiment", "reach-accuracy", "-n", "1", "--cell", cell, "--json")
     assert r.exit_code in (0, 1), r.output
     assert json.loads(r.output.strip().splitlines()[-1])["n"] == 1
 
 
-@pytest.mark.parametrize("plan", PLANS)
-@pytest.mark.parametrize("cell", CELLS)
+@pytest.mark.parametrize("plan, cell", [(p, c) for p in PLANS4 for c in CELLS4] + list(STEREO.items()))
 def test_run_prepares_every_bundled_plan_on_every_bundled_cell(plan, cell):
     p = prepare(f"{plan}.txt", cell=cell, seed=1)
     assert p.plan_path == data.items("plan")[plan] and p.cell_path == data.items("cell")[cell]
@@ -207,4 +211,5 @@ def test_every_index_entry_names_a_bundled_plan_figure_and_cell():
     listed = [i for i in data.all_items() if i.kind == "plan"]
     assert [i.name for i in listed] == PLANS
     for item in listed:
-        assert item.entry is not None and item.entry.shape in SHAPES and item.entry.cell in CELLS, item
+        assert item.entry is not None and item.entry.cell in CELLS, item
+        assert item.entry.shape in SHAPES or (item.name in STEREO and item.entry.cell == STEREO[item.name]), item

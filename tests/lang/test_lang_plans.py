@@ -4,6 +4,8 @@ from pathlib import Path
 
 import pytest
 
+from somass.data import plan_entry, resolve
+from somass.lang.cellnames import load_cell_names
 from somass.lang.check import check_file
 from somass.lang.locate import plan_files
 
@@ -17,7 +19,9 @@ def test_there_are_plans():
 
 @pytest.mark.parametrize("path", PLANS, ids=lambda p: str(p.relative_to(ROOT)))
 def test_plan_checks_clean(path):
-    assert [d.format() for d in check_file(path)] == []
+    cell = plan_entry(path).cell        # a plan written for another cell than the default is checked on it
+    names = load_cell_names(resolve("cell", cell)) if cell else None
+    assert [d.format() for d in check_file(path, names=names)] == []
 
 
 def test_plan56_is_figure_4_5():

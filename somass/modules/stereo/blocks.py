@@ -53,7 +53,7 @@ def match(left: list, right: list, n: int = BLOCKS) -> list[tuple]:
     senses=("stereo-cameras",), coupling="perception",
     section="§5.4, §7.4, appendix A", family=FAMILY,
 )
-def get_three_blocks(ctx, b1, b2, b3):
+def get_three_blocks_stereo(ctx, b1, b2, b3):
     got = frames(ctx)
     seen = {}
     for cam in CAMERAS:
