@@ -15,6 +15,8 @@ DEVIATIONS = {
     ("hand-move-track", "hand-move"): "thesis only",  # the move is a device motion inside hand-move-track-improve
     ("hand-move-track", "find-fingertips"): "indirect",    # via hand-move-track-improve (§7.6)
     ("hand-move-track", "camera-track-tips"): "indirect",  # via hand-move-track-improve (§7.6)
+    ("find-hand", "close-fingers"): "thesis only",    # the single-camera modules work the fingers on the gripper
+    ("find-hand", "open-fingers"): "thesis only",     # device; the stereo family registers them as motions
 }
 
 
@@ -28,9 +30,9 @@ def test_the_reach_hierarchy_equals_a3_for_the_modules_we_have_but_for_the_state
     assert {(e.parent, e.child): e.status for e in thesis if e.status != "both"} == DEVIATIONS
     # every other A.3 edge between registered modules is ours too
     assert len([e for e in thesis if e.status == "both"]) == 24
-    # what A.3 has that we lack: only the fingers' open and close, which our modules do on the gripper device
+    # every module A.3's single-camera program names is registered (close- and open-fingers by the stereo family)
     named = {x for p, cs in A3["single camera"] for x in (p, *cs)}
-    assert sorted(n for n in named if n not in REG) == ["close-fingers", "open-fingers"]
+    assert sorted(n for n in named if n not in REG) == []
 
 
 def test_a_program_hierarchy_lists_each_non_ground_module_once_from_the_plans_calls():

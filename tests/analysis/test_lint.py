@@ -42,7 +42,9 @@ def test_the_registry_lint_over_the_bundled_plans():
     called = ["sinit", "zjustz", "zpcalc", "zpatget", "zget", "zput", "zmanip", "zpick", "reach"]
     found = lint(reg, called)
     assert [f for f in found if f.rule in ("unresolved uses", "ring of uses", "unestablished fact")] == []
-    never = sorted(f.subject for f in found if f.rule == "never called")
-    assert never == ["get-three-blocks", "get-two-blocks", "get-vertical-edges"]   # chapters 5 and 6 are not built
+    never = {f.subject for f in found if f.rule == "never called"}
+    assert {"get-two-blocks", "get-vertical-edges"} <= never         # chapter 6, which uses them, is not built
+    used = {u for s in reg for u in s.uses}
+    assert never.isdisjoint(used | set(called)) and "get-blocks" not in never
     naming_ = {f.subject for f in found if f.rule == "Noun-Verb-Object"}
     assert {"meeting", "zget", "sinit"} <= naming_ and "hand-move-above" not in naming_

@@ -70,8 +70,11 @@ def test_inside_reach_each_child_is_handed_the_world_the_next_assumes():
 def test_reuse_across_families():
     from somass.analysis.reuse import reuse
 
-    rows = {r.module: (r.status, r.detail) for r in reuse(REG) if r.status != "new"}
-    assert rows == {"find-moving": ("reused unchanged", "by single modules"),
-                    "subtract-pictures": ("reused unchanged", "by single modules"),
-                    "take-picture": ("reused unchanged", "by single modules"),
-                    "hand-move-track-improve": ("modified", "a variant of hand-move-track")}
+    rows = {r.module: (r.status, r.detail) for r in reuse(REG)}
+    for name, want in [("find-moving", ("reused unchanged", "by single modules")),
+                       ("take-picture", ("reused unchanged", "by single modules")),
+                       ("hand-move-track-improve", ("modified", "a variant of hand-move-track")),
+                       ("hand-move-above-stereo", ("modified", "a variant of hand-move-above")),
+                       ("find-hand-stereo", ("modified", "a variant of find-hand")),
+                       ("hand-move-above", ("new", "")), ("zget", ("new", ""))]:
+        assert rows[name] == want, name

@@ -1,5 +1,6 @@
 """somass check walks a plan with the world its calls assume (thesis §7.2): bundled plans clean, broken ones caught."""
 import json
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -56,9 +57,16 @@ def replace(prefix, text):
     return edit
 
 
+def cell_of(name):
+    """The cell a bundled plan was written for (plans/index.toml), by its names."""
+    index = tomllib.loads((PLANS / "index.toml").read_text(encoding="utf-8"))["plans"]
+    return load_cell_names(PLANS / "cells" / f"{index[Path(name).stem]['cell']}.toml")
+
+
 @pytest.mark.parametrize("name", sorted(p.name for p in PLANS.glob("*.txt")))
 def test_every_bundled_plan_checks_clean_with_the_world(name):
-    assert warnings(lines_of(name), name) == []
+    text = (PLANS / name).read_text(encoding="utf-8")
+    assert [d.format() for d in check_text(text, name, REG, cell_of(name), world=True)] == []
 
 
 # plan, edit, the line whose call the first warning is at (its text's start after the edit; "\x00second" for
