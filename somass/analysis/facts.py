@@ -21,7 +21,7 @@ the calls before have established (:mod:`somass.lang.world_check`).
 
 A fact marked *given* holds at the start of a plan for every argument,
 because the cell is set up so (the parts are presented near their nominal
-places, §4.7); it holds until a module breaks it.  Every other fact holds
+places, §4.7; the hand starts empty); it holds until a module breaks it.  Every other fact holds
 only once a module has established it.
 
 Nothing here is checked against the simulated world: the facts are what
@@ -57,7 +57,8 @@ FACTS: tuple[FactKind, ...] = (
              "the place p is padded by gaps large enough for the parts' dimensional tolerance (the planner's "
              "offsets, written by zpcalc)", "§4.1.2, fig. 4-3, §7.2"),
     FactKind("part-placed", 1, "the part rests at its place p in the assembly, released", "§4.1.3, §7.2"),
-    FactKind("hand-empty", 0, "the fingers hold nothing (they may be opened and closed freely)", "§4.1.3, §4.6"),
+    FactKind("hand-empty", 0, "the fingers hold nothing (they may be opened and closed freely); a cell starts so",
+             "§4.1.3, §4.6", given=True),
     FactKind("part-in-hand", 0, "the fingers hold a part, in the grasp the planner chose", "§7.2"),
     FactKind("camera-sees-hand", 0, "the hand and its marker are in the camera's view", "§4.5, §7.3"),
     FactKind("hand-above", 1,

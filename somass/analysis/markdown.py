@@ -60,7 +60,7 @@ def _plan(p: PlanAnalysis) -> list[str]:
         out += [f"| `{a}` | `{b}` | `{f}` | {', '.join(lines)} |" for (a, b, f), lines in groups.items()]
     else:
         out.append("None.")
-    for i in p.inside:
+    for i in (i for i in p.inside if i.links or i.unmet):
         out += ["", f"### Inside `{i.module}` (§7.3)", "",
                 f"What each child of `{i.module}` assumes, and which earlier child (or `{i.module}`'s caller) "
                 "leaves it so, walking the children in the order its spec lists them.", "",

@@ -26,9 +26,10 @@ def test_zget_relies_on_zpatget_and_zmanip_and_zput_on_the_part_in_hand():
 
 
 def test_the_fragment_assumes_what_the_rest_of_a_plan_establishes():
-    """§7.2's four calls leave two assumptions to the calls before them: sinit's empty hand, zpcalc's gaps."""
+    """§7.2's four calls leave one assumption to the calls before them: zpcalc's gaps round the place.
+    (The empty hand zpatget assumes is how the cell starts.)"""
     assert [(m.call.module, m.fact) for m in plan(SOMASS_PICK_AND_PLACE).missing] == [
-        ("zpatget", "hand-empty"), ("zput", "gaps-around(b1.put)")]
+        ("zput", "gaps-around(b1.put)")]
 
 
 def test_zmanips_assumptions():
@@ -44,7 +45,7 @@ def test_reach_in_zpatgets_place_breaks_none_of_zgets_assumptions():
     """§7.2: "Because reach doesn't break any assumptions of zget ... its substitution doesn't affect other modules"."""
     text = SOMASS_PICK_AND_PLACE.replace("CALL zpatget(b1.get, RZ(90), -0.5,1.5, RZ(0), -0.5,0.5)", "CALL reach(b1.get)")
     a, b = plan(SOMASS_PICK_AND_PLACE), plan(text)
-    assert [(m.call.module, m.fact) for m in b.missing] == [("reach", "hand-empty"), ("zput", "gaps-around(b1.put)")]
+    assert [(m.call.module, m.fact) for m in b.missing] == [("zput", "gaps-around(b1.put)")]
     zget = set(REG.spec("zget").requires)
     assert {str(f) for f in REG.spec("reach").facts("breaks")} & {f.replace("loc", "p") for f in zget} == set()
     assert ({(x.target, x.fact) for x in b.links} == {(x.target, x.fact) for x in a.links})

@@ -67,7 +67,7 @@ def test_the_vocabulary_is_small_and_each_fact_is_documented():
     names = [f.name for f in FACTS]
     assert len(names) == len(set(names)) <= 20
     assert all(f.meaning and f.section.startswith("§") for f in FACTS)
-    assert [f.name for f in FACTS if f.given] == ["part-near-nominal"]
+    assert [f.name for f in FACTS if f.given] == ["part-near-nominal", "hand-empty"]
 
 
 def test_every_fact_a_module_requires_is_established_by_some_module_or_given():

@@ -21,8 +21,8 @@ def lines_of(name):
     return (PLANS / name).read_text(encoding="utf-8").splitlines()
 
 
-def warnings(lines, path="broken.txt"):
-    ds = check_text("\n".join(lines) + "\n", path, REG, CELL, world=True)
+def warnings(lines, path="broken.txt", cell=CELL):
+    ds = check_text("\n".join(lines) + "\n", path, REG, cell, world=True)
     assert all(d.severity == "warning" for d in ds), [d.format() for d in ds]
     return [(d.span.line, d.message) for d in ds]
 
@@ -81,8 +81,8 @@ BROKEN = [
      "zput assumes part-in-hand; nothing before line {line} establishes it", 1),
     ("plan56.txt", delete("CALL zput(b4.put"), "CALL zpatget(b5.get",
      "zpatget assumes hand-empty; zget (line 18) left it false and nothing after it", 1),
-    ("plan56.txt", delete("CALL sinit"), "CALL zpatget(b4.get",
-     "zpatget assumes hand-empty; nothing before line {line} establishes it", 1),
+    ("stack-blocks.txt", delete("CALL put_on(cube)"), "CALL pick(b3)",
+     "pick assumes hand-empty; pick (line 14) left it false", 1),
     ("plan56.txt", swap("CALL zmanip(table, RZ(-180):RY(-90)", "CALL zput(b5.put"), "CALL zmanip(table, RZ(-180):RY(-90)",
      "zmanip assumes part-in-hand; zput (line 26) left it false", 1),
     ("plan56.txt", replace("CALL zpcalc(centre, b4.put", "SET b4.put = SHIFT(centre, 30, -30, 60)"), "CALL zput(b4.put",
@@ -105,7 +105,7 @@ def test_a_broken_plan_is_warned_of_at_the_right_line(plan, edit, at, message, c
     prefix, _, nth = at.partition("\x00")
     hits = [k + 1 for k, s in enumerate(lines) if s.startswith(prefix)]
     line = hits[1] if nth else hits[0]
-    ws = warnings(lines)
+    ws = warnings(lines, cell=cell_of(plan))
     assert len(ws) == count, ws
     assert ws[0][0] == line and all(w[0] > line for w in ws[1:]), ws
     assert ws[0][1].startswith(message.format(line=line)), ws
@@ -155,6 +155,7 @@ def test_cli_warnings_leave_exit_0_and_strict_makes_them_errors(tmp_path):
 
 #: Deleting these calls from plan56 leaves a plan whose calls' stated assumptions still hold, and why.
 UNSEEN = {
+    "sinit": "the cell starts with the hand empty, which is all a later call assumes of it",
     "zjustz": "its new height is read by no module's precondition (the sweep and snap do not depend on it)",
     "zmanip": "the grasp's orientation is the planner's, which no fact of the vocabulary states",
 }

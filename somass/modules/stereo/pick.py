@@ -45,7 +45,7 @@ LEAN_LIMIT = 15.0
     failures=("the vertical axis leans beyond what move-above-then-down-half tolerates",
               "the fingers closed on nothing", "(and its callees': J ill-conditioned, the servo not converging, "
                                                "a block not seen in both cameras)"),
-    ensures=("part-in-hand", "J-valid"), breaks=("hand-empty",),
+    requires=("hand-empty",), ensures=("part-in-hand", "J-valid"), breaks=("hand-empty",),
     knows=(), senses=("stereo-cameras", "camera", "finger-sensor"),
     coupling=("closed-loop", "each servo move", "the hand is above the block, then the blind grasp"),
     section="§5.3.2, §5.6, §7.4, appendix A", family=FAMILY,
