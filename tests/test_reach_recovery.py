@@ -15,11 +15,8 @@ from somass.context import Context
 from somass.geometry import Transform
 from somass.modules.single import servo as sv
 from somass.modules.single import view as V
-from somass.modules.single.approach import _check_edge
 from somass.modules.single.design import SPEED
-from somass.modules.single.views import ImageEdge, Servo, Tips
 from somass.registry import ModuleFailure
-from somass.vision.blobs import Blob
 
 
 def _elevation_of_hand(sc) -> float:
@@ -109,24 +106,3 @@ def test_an_edge_a_cube_off_fails_by_name(off):
         ctx.call("hand-feel-edge", top, ax, far + off * ax)
     assert exc.value.module == "hand-feel-edge"
     assert ("not on the top face" in str(exc.value)) == (off > 0)
-
-
-def _tips() -> Tips:
-    a = Blob(centroid=(100.0, 100.0), area=20, bbox=(98, 98, 5, 5), mean=200.0)
-    b = Blob(centroid=(160.0, 100.0), area=20, bbox=(158, 98, 5, 5), mean=200.0)
-    return Tips(a, b)
-
-
-@pytest.mark.parametrize("angle, ok", [(0.0, True), (30.0, True), (60.0, False), (-70.0, False)])
-def test_hand_approach_refuses_an_edge_far_from_the_parts_nominal_direction(angle, ok):
-    """An edge more than 45° from the part's nominal y axis is not its far side: a named failure, not a yaw."""
-    servo = Servo(_tips())
-    servo.T = np.array([[0.0, -2.0], [1.2, 0.0]])        # a view from the hand's -x side, 37° down
-    d = servo.T @ sv.hand_axes(angle)[1]
-    edge = ImageEdge((100.0, 100.0), (100.0 + 30 * d[0], 100.0 + 30 * d[1]))
-    if ok:
-        _check_edge(servo, edge, 0.0)
-    else:
-        with pytest.raises(ModuleFailure) as exc:
-            _check_edge(servo, edge, 0.0)
-        assert exc.value.module == "hand-approach" and "nominal direction" in str(exc.value)

@@ -27,7 +27,6 @@ MIN_ELEVATION = 12.0    #: degrees: a camera lower than this sees the approach p
 #: it (set with the colourless-pixel tracking, commit c99bb19).
 MIN_ROUGH_SIN = 0.25
 FEEL_IN = 10.0          #: mm further in before feeling across the face, so the fingers are well on it
-MAX_EDGE_OFF = 45.0     #: degrees: an edge further than this from the part's nominal y axis is not its far side
 TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
 
 
@@ -35,14 +34,11 @@ TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
     "hand-approach",
     objective="Move the hand close to the part's top edge: down h, servo to the approach point, rotate parallel "
               "to the edge, down near the part, servo to the near point.",
-    params=(param("view", "value", doc="PartView from find-part: the top corner and its edges"),
-            param("nominal", "value", doc="the part's nominal yaw (degrees, from the plan's location): which of "
-                                          "the corner's two edges is the grasped face's far side")),
+    params=(param("view", "value", doc="PartView from find-part: the top corner and its edges"),),
     assumptions=("the hand is 2h above the part's top", "the camera does not move", "the part's height is known"),
     uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel", "hand-move-down-close", "hand-move",
           "hand-feel-edge"),
-    failures=("the camera is near the horizontal", "hand-move-above did not converge",
-              "the edge the camera took is not the grasped face's side"),
+    failures=("the camera is near the horizontal", "hand-move-above did not converge"),
     requires=("hand-empty", "hand-above(part)", "camera-aimed-at(part)"),
     ensures=("hand-near(part)", "T-valid"),
     knows=("height: h = 40 mm to the approach plane, the near point 10 mm above the top", "size: the hand's, from the cell",
@@ -53,15 +49,14 @@ TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
     section="§4.4.1, §7.3, figure 4-10, appendix A", family=FAMILY, level="ground",
     returns="ReachResult: the hand's final x, y, yaw and the grasped cube's centre",
 )
-def hand_approach(ctx, view: PartView, nominal: float) -> ReachResult:
+def hand_approach(ctx, view: PartView) -> ReachResult:
     hand, gripper, _, _ = rig(ctx)
     shape = ctx.hand_shape
     servo = Servo(view.tips)
     top = float(hand.here().position[2]) - 2 * H           # head-follow-hand-to left the hand 2h above the top
     settle_tips(ctx, servo)
     down, yaw = _first_map(ctx, servo, gripper)
-    edge, chose = _choose_edge(view, servo, nominal)
-    _check_edge(servo, edge, nominal)
+    edge, chose = _choose_edge(view, servo, yaw)
     a = edge.midpoint - down                       # the approach point: h above the edge's midpoint
     servo.first_moves = ctx.call("hand-move-above", a, servo)
     elevation = _elevation(servo, yaw)
@@ -110,10 +105,10 @@ def _first_map(ctx, servo: Servo, gripper) -> tuple[np.ndarray, float]:
 def _choose_edge(view: PartView, servo: Servo, yaw: float):
     """The top edge to approach, chosen again through T: the ±40° extension (figure 4-15).
 
-    The edge whose direction in the approach plane is nearest the y axis of the part's *nominal* yaw: the
-    part lies within ±40° of it.  (Not the hand's yaw: hand-face-camera may have turned the hand up to a
-    quarter turn, and at 45° both edges are as near; for the zed, whose top is two cubes long, the other
-    edge is the long side, and the hand was turned 42° off the part, default cell seed 17.)
+    The edge whose direction in the approach plane is nearest the hand's y axis, as hand-face-camera left
+    it, so that the hand stays nearly head-on to the camera while it turns parallel (a cube's top face is
+    square: reach reports the yaw modulo a quarter turn).  Choosing by the part's nominal yaw instead turned
+    the hand back up to 90° from head-on and lost a fingertip behind the other (default cell, b1).
     Returns the edge and which rule chose it ("fingertips": find-part's, "map": the other one).
     """
     edge, chose = view.edge, "fingertips"
@@ -124,15 +119,6 @@ def _choose_edge(view: PartView, servo: Servo, yaw: float):
         if tb < ta:
             edge, chose = view.other, "map"
     return edge, chose
-
-
-def _check_edge(servo: Servo, edge, nominal: float) -> None:
-    """The edge must lie within ±45° of the part's nominal y axis in the approach plane (reach's assumption is
-    ±40°): otherwise it is not the grasped face's far side, and the turn to parallel would pass a wrong yaw on."""
-    off = sv.line_angle(sv.hand_axes(nominal)[1], sv.plane_direction(servo.T, edge.vector))
-    if abs(off) > MAX_EDGE_OFF:
-        raise ModuleFailure("hand-approach", f"the edge the camera took is {off:.0f}° from the part's nominal "
-                                             "direction: not the grasped face's side")
 
 
 def _elevation(servo: Servo, yaw: float) -> float:

@@ -25,7 +25,7 @@ def reach_run(ctx, p: Transform) -> ReachResult:
         hand.speed = SPEED
         ctx.call("head-follow-hand-to", p)
         view = ctx.call("find-part")
-        result = ctx.call("hand-approach", view, p.yaw)
+        result = ctx.call("hand-approach", view)
     finally:
         hand.speed = speed
     return replace(result, yaw=sv.nearest_yaw(result.yaw, p.yaw))

@@ -33,9 +33,7 @@ MIN_GAUGED_TURN = 1.0   #: degrees: a smaller commanded turn is too small to mea
 MIN_GAIN, MAX_GAIN = 0.33, 3.0  #: the measured turn per commanded degree is kept within these
 PARALLEL_TOL = 0.8      #: degrees: parallel enough to stop (figure 7-3's criterion)
 PARALLEL_LAST_TOL = 2.5  #: degrees: after MAX_ROTATIONS, parallel enough to go on
-#: degrees: a larger total turn means the servo is going round: the turn back from hand-face-camera's up to a
-#: quarter turn is at most 90° (an edge is a line); whether the edge is the part's is hand-approach's check
-MAX_TURN = 100.0
+MAX_TURN = 65.0         #: degrees: a larger total turn means the part is turned past ±45° or the edge is wrong
 MAX_ROTATION = 15.0     #: degrees: the largest single turn
 ROTATE_DAMPING = 0.8    #: the share of the measured misalignment each turn corrects
 MAX_ROTATIONS = 8       #: hand-rotate-to-parallel gives up after this many turns
@@ -126,7 +124,7 @@ def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
         dr_cmd = dr / gain
         if abs(total + dr) > MAX_TURN:
             raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
-                                                           "the servo is going round")
+                                                           "the part is turned further than ±45° or the edge is wrong")
         cmd = max(-MAX_ROTATION, min(MAX_ROTATION, ROTATE_DAMPING * dr_cmd))   # damped: the tip centroids jitter by a pixel as the tips turn
         last = (dr, cmd)
         ctx.call("hand-rotate", cmd)
