@@ -19,8 +19,8 @@ FORMATS = ("svg", "png")
 #: Colours of figure 7-4's groups (matplotlib's tab10 palette); any other non-ground family takes the last.
 COLOURS = {"ground: visual routines": "tab:green", "ground: hand and head motions": "tab:orange",
            "ground: SOMASS sensorless modules": "tab:gray", "ground: other": "tab:olive",
-           "non-ground: single": "tab:blue", "non-ground: vision": "tab:cyan"}
-OTHER = "tab:purple"
+           "non-ground: single": "tab:blue", "non-ground: vision": "tab:cyan", "non-ground: stereo": "tab:purple"}
+OTHER = "tab:red"
 INCH_PER_NODE = 1.4     #: figure width per module of the widest level (inches), so that labels do not overlap
 INCH_PER_LEVEL = 1.3    #: figure height per level (inches)
 PNG_DPI = 100           #: resolution of a PNG (dots per inch)
@@ -35,7 +35,8 @@ def graph(registry: Registry, roots=None):
     lv = levels(registry)
     groups = {c.name: c.group for c in classify(registry)}
     g = nx.DiGraph()
-    for n in names:
+    families = {s.name: s.family for s in registry}
+    for n in sorted(names, key=lambda n: (families[n], n)):   # a layer keeps this order: families side by side
         g.add_node(n, level=lv[n], group=groups[n])
     for n in names:
         for c in kids[n]:
