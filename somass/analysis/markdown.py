@@ -90,6 +90,13 @@ def markdown(a: Analysis) -> str:
         "are the vocabulary of `somass/analysis/facts.py`, listed at the end.  `somass check` uses the same",
         "facts to warn of a call whose assumptions nothing before it establishes.",
         "",
+        "A module declares what this page reads in its `@behaviour(...)`: `requires`, `ensures` and `breaks`",
+        "(facts of the vocabulary, each about one of its parameters, or `part` for the part below the hand),",
+        "`knows` (`\"kind: what\"`), `senses`, and `coupling` (a kind, or `(kind, rate, stop)` for a loop).",
+        "A fact, sensor or coupling the vocabulary lacks is refused when the module is declared, by name.",
+        "`somass check PLAN` warns at a call whose precondition nothing before it establishes",
+        "(`--strict` makes the warnings errors; `--json` gives each diagnostic's `severity`).",
+        "",
         f"Regenerate with `{REGENERATE}`; `somass analyse -o hierarchy.svg` draws the levels.",
         "",
     ]
