@@ -24,6 +24,7 @@ NOUNS = frozenset({"hand", "head", "camera"})
 VERBS = frozenset({
     "reach", "find", "get", "take", "subtract", "move", "rotate", "follow", "look", "track", "approach", "pick",
     "put", "stack", "calibrate", "view", "align", "mate", "centre", "zoom", "stop", "face", "feel", "choose",
+    "open", "close", "locate", "lift", "lower", "grab", "turn", "sweep", "pat",
 })
 
 
