@@ -26,9 +26,11 @@ from the nominal model by what is drawn per seed (``sim.seeds.stream(seed,
   top), so a zed motion of h also moves the hand h·sin(lean) sideways (§7.4
   assumes within about ±10°);
 * **large rotations**: a motion turning the joints by θ adds an error of up
-  to ``large − accuracy`` mm in a random direction, growing with θ to the full
-  amount at 90° (§5.6: "about 2 mm with small rotations ... as much as 10 mm"
-  with large ones);
+  to ``large − accuracy`` mm, growing with θ to the full amount at 90° (§5.6:
+  "about 2 mm with small rotations ... as much as 10 mm" with large ones); its
+  direction and share of the full amount are a smooth function of where the
+  motion ends (drawn per seed), as the gears' play would be: the same trip
+  ends the same way, to the repeatability;
 * **repeatability**: a fresh Gaussian offset (sd ``repeatability``/2 per axis)
   at the end of every motion;
 * **backlash** in the shoulder, elbow and zed: the true joint lags the
@@ -93,6 +95,16 @@ class RTXArmErrors:
     large: float            #: mm above accuracy after a 90° rotation
     backlash: tuple[float, float, float]   #: shoulder, elbow (degrees), zed (mm)
     compliance: tuple[float, float]
+    waves: np.ndarray = None    #: 4x3 (1/degree or 1/mm): the large-rotation error's field over the motors
+    phases: np.ndarray = None   #: 4
+
+    def large_error(self, m, turn: float) -> np.ndarray:
+        """The error (mm) a motion turning the joints by *turn* degrees leaves where it ends, at motors *m*."""
+        f = np.sin(self.waves @ np.asarray(m[:3], dtype=float) + self.phases)
+        u = f[:3] * np.array([1.0, 1.0, 0.5])
+        n = float(np.linalg.norm(u))
+        share = 0.5 * (1.0 + f[3])
+        return (self.large * min(1.0, turn / 90.0) * share / n) * u if n > 1e-9 else np.zeros(3)
 
     @staticmethod
     def draw(rng: np.random.Generator, repeatability: float, accuracy: float, r: RTXArmRanges = RTXArmRanges(),
@@ -115,6 +127,8 @@ class RTXArmErrors:
             backlash=(float(rng.uniform(*r.backlash)), float(rng.uniform(*r.backlash)),
                       float(rng.uniform(*r.zed_backlash))),
             compliance=r.compliance,
+            waves=rng.normal(0.0, 1.0 / 20.0, (4, 3)) * np.array([1.0, 1.0, 0.1]),   # ~20° of joint, ~200 mm of zed
+            phases=rng.uniform(0.0, 2.0 * math.pi, 4),
         )
 
 
@@ -150,6 +164,7 @@ class RTXArm:
         self._off = np.zeros(3)
         self._off_from = np.zeros(3)
         self._off_to = np.zeros(3)
+        self._big = np.zeros(3)
         self._check_z = math.inf
         self.moves = 0           #: motions started (the experiments count them)
         world.add_actor(self)
@@ -248,12 +263,13 @@ class RTXArm:
         reach = 0.5 * (self.geometry.upper + self.geometry.fore)
         self.world.speed_hint = (math.radians(abs(d[0]) + abs(d[1])) * reach + abs(d[2])) / dur if dur > 0 else 0.0
         e = self.errors
-        turn = abs(d[0]) + abs(d[1]) + abs(d[3])
-        u = self._rng.normal(0.0, 1.0, 3)
-        u[2] *= 0.5
-        big = e.large * min(1.0, turn / 90.0) * float(self._rng.uniform()) * u / max(float(np.linalg.norm(u)), 1e-9)
+        turn = abs(d[0]) + abs(d[1])
+        # a small motion keeps most of what the last large one left (the play stays taken up); a large one
+        # replaces it with its own
+        keep = 1.0 - min(1.0, turn / 90.0)
+        self._big = keep * self._big + e.large_error(target, turn)
         self._off_from = self._off
-        self._off_to = self._rng.normal(0.0, e.repeat_sd, 3) + big
+        self._off_to = self._rng.normal(0.0, e.repeat_sd, 3) + self._big
         if dur == 0.0:
             self._m = self._to.copy()
             self._off = self._off_to

@@ -21,7 +21,6 @@ import numpy as np
 
 from somass.modules.stereo.design import CAMERAS, FAMILY
 from somass.modules.stereo.devices import motor_arm
-from somass.modules.stereo.servo import error
 from somass.modules.stereo.views import BlockHandle, StereoServo
 from somass.registry import ModuleFailure, behaviour, param
 
@@ -64,8 +63,10 @@ def pick(ctx, p):
     ctx.call("hand-move-above-stereo", p, servo)
     down = ctx.call("hand-move-down-half-stereo", p, servo)
     ctx.call("hand-move-above-stereo", p, servo)
+    # z from the last look above the block, while both cameras still see the fingertips side by side: the
+    # rotation turns the hand about the tool point, so it does not change z, but may turn the tips edge-on
+    z = float((servo.cal.Jinv @ servo.error[:3])[2])
     ctx.call("hand-rotate-to-parallel-fixed", p, servo)
-    z = float((cal.Jinv @ error(ctx, p, servo)[:3])[2])
     if z >= 0.0:
         raise ModuleFailure("pick", "the block is not below the hand (J⁻¹ says up)")
     ctx.call("open-fingers")

@@ -57,6 +57,7 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
     expect = None
     for moves in range(MAX_MOVES + 1):
         x = error(ctx, p, servo, expect)
+        servo.error = x
         v = servo.cal.Jinv @ x[:3]
         v[2] = 0.0
         seen = servo.cal.full @ v
