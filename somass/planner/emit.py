@@ -7,7 +7,9 @@ The layout follows plan56: a header naming the figure, ``sinit``, the
 its height) for every put location, then one block per part — acquire
 (``zpatget``, or ``reach`` with ``--acquire reach``, §4.8), ``zget`` or
 ``zpick``, the ``zmanip`` regrasps with plan56's comments, ``zput`` — and
-``.END``.
+``.END``.  With ``pat`` (``somass plan --pat``) the finished figure is patted
+together after the last ``zput`` (§4.1.2; :mod:`somass.planner.pat`), and the
+target header leaves out the parts' pads: the figure is scored unpadded.
 
 A second header line carries the target for ``somass run``:
 ``; somass-target: {json}``, one line of JSON after that fixed prefix
@@ -18,6 +20,7 @@ from __future__ import annotations
 import json
 
 from somass.planner.padding import gaps_for
+from somass.planner.pat import E_OF_AXIS, pat_calls
 from somass.planner.plan import Plan
 from somass.planner.regrasp import Hand
 
@@ -32,10 +35,13 @@ def num(v: float) -> str:
     return str(int(v)) if v.is_integer() else f"{v:g}"
 
 
-def target_record(plan: Plan) -> dict:
-    """The machine-readable target: cells per part in figure cube coordinates, and how to place them."""
+def target_record(plan: Plan, pat: bool = False) -> dict:
+    """The machine-readable target: cells per part in figure cube coordinates, and how to place them.
+
+    A patted plan's target has no ``pads``: its parts are scored against the unpadded figure.
+    """
     nx, ny, nz = plan.shape.extent
-    return {
+    rec = {
         "figure": plan.shape.name,
         "cell": plan.cell.name,
         "cube": plan.cell.cube,
@@ -48,6 +54,10 @@ def target_record(plan: Plan) -> dict:
         "order": [s.part for s in plan.steps],
         "pieces": {s.part: s.piece for s in sorted(plan.steps, key=lambda s: s.part)},
     }
+    if pat:
+        del rec["pads"]
+        rec["patted"] = True
+    return rec
 
 
 def grid_offset(plan: Plan) -> tuple[int, int, int]:
@@ -64,8 +74,8 @@ def _pick_location(part: str, grasped, yaw: int) -> str:
     return f"{loc}:RZ({yaw})"
 
 
-def emit(plan: Plan, acquire: str = "zpatget", source: str | None = None) -> str:
-    """The plan text (ends with a newline)."""
+def emit(plan: Plan, acquire: str = "zpatget", source: str | None = None, pat: bool = False) -> str:
+    """The plan text (ends with a newline); with *pat*, the figure is patted together at the end."""
     if acquire not in ("zpatget", "reach"):
         raise ValueError(f"--acquire is zpatget or reach, not {acquire!r}")
     shape, cell = plan.shape, plan.cell
@@ -75,11 +85,12 @@ def emit(plan: Plan, acquire: str = "zpatget", source: str | None = None) -> str
         f"; Figure {source or shape.source}, unique cover {plan.solution}"
         + (f" (image {plan.image} under the figure's symmetries)" if plan.image else "")
         + f", cell {cell.name}; acquisition by {acquire}.",
-        TARGET_PREFIX + json.dumps(target_record(plan), sort_keys=True, separators=(",", ":")),
+        TARGET_PREFIX + json.dumps(target_record(plan, pat), sort_keys=True, separators=(",", ":")),
     ]
     if plan.finger_gaps:
         L.append(f"; {plan.finger_gaps} finger gap(s): where a finger goes beside a placed cube the padding leaves "
-                 f"{gaps_for(cell.finger_gap, cell.gap)}*gap for the jaw to open (docs/planner.md); not patted.")
+                 f"{gaps_for(cell.finger_gap, cell.gap)}*gap for the jaw to open (docs/planner.md); "
+                 + ("patted at the end." if pat else "not patted."))
     L += [
         ";",
         "CALL sinit()",
@@ -113,8 +124,21 @@ def emit(plan: Plan, acquire: str = "zpatget", source: str | None = None) -> str
             L.append(f"; - {r.case} case.")
             L.append(f"CALL zmanip(table, {_hand(r.put)},{_at(r.put_at)},{_hand(r.get)},{_at(r.get_at)})")
         L.append(f"CALL zput({s.part}.put:RZ({s.grasp.yaw}))")
+    if pat:
+        L += _pat_lines(plan)
     L += ["", ".END"]
     return "\n".join(L) + "\n"
+
+
+def _pat_lines(plan: Plan) -> list[str]:
+    """Patting (§4.1.2): every level, bottom first, x then y (somass.planner.pat)."""
+    cells = {c for s in plan.steps for c in s.cells}
+    calls, notes = pat_calls(cells, grid_offset(plan))
+    L = [";", ";----- Patting: the padding gaps closed, level by level -----"]
+    L += [f"; {n}" for n in notes]
+    for c in calls:
+        L.append(f"CALL zpat(centre, {E_OF_AXIS[c.axis]}, {c.k}, {num(c.lo)},{num(c.hi)}, {num(c.olo)},{num(c.ohi)})")
+    return L
 
 
 def _hand(h: Hand) -> str:
