@@ -30,7 +30,7 @@ from somass.registry import ModuleFailure, behaviour, param
 
 PROBE = 30.0            #: degrees: the wrist's known turn that measures the map (small enough to keep the tips apart)
 PARALLEL_TOL = 2.0      #: degrees on the table: parallel enough (the thesis's 5° of orientation, §5.5)
-MAX_CORRECTIONS = 3
+MAX_CORRECTIONS = 4
 MATCH_RADIUS = 25.0     #: pixels, as find-block-stereo's
 MIN_SPAN = 8.0          #: pixels: a fingertip line shorter than this in a camera is too short to measure
 
@@ -40,31 +40,32 @@ def _wrap90(a: float) -> float:
     return -((-a + 45.0) % 90.0 - 45.0)
 
 
-def block_edge(ctx, block: BlockHandle) -> tuple[str, np.ndarray]:
-    """(camera, image vector) of the longest top edge of *block* in either camera.
+def block_edges(ctx, block: BlockHandle) -> list[tuple[str, np.ndarray]]:
+    """(camera, image vector) of the longest top edge of *block* in each camera, longest first.
 
     The longest is the one most nearly square to its camera's line of sight; an edge running away from
     the camera is foreshortened, and its direction, a few pixels long, is a poor measure.
     """
-    best = None
+    out = []
     for cam in CAMERAS:
         frame = ctx.camera(cam).grab(colour=True)
         blob = nearest(wood_blobs(frame), block.seen[cam], MATCH_RADIUS)
         if blob is None:
             continue
         edges = top_edges(outline(frame, blob), blob.centroid)
-        if edges and (best is None or np.hypot(*(edges[0][1] - edges[0][0])) > np.hypot(*best[1])):
-            best = (cam, edges[0][1] - edges[0][0])
-    if best is None:
+        if edges:
+            out.append((cam, edges[0][1] - edges[0][0]))
+    if not out:
         raise ModuleFailure("hand-rotate-to-parallel-fixed", f"no top edge of block {block.index} in either camera")
-    return best
+    return sorted(out, key=lambda ce: -float(np.hypot(*ce[1])))
 
 
-def _tips(ctx, servo: StereoServo, cam: str, like=None) -> np.ndarray:
+def _tips(ctx, servo: StereoServo, cam: str, like=None) -> np.ndarray | None:
+    """The fingertip line in *cam*, in the sense of *like*; None when the tips are edge-on there."""
     servo.hand = ctx.call("locate-hand-stereo", servo.hand, None)
     t = servo.hand.tips[cam].vector
     if float(np.linalg.norm(t)) < MIN_SPAN:
-        raise ModuleFailure("hand-rotate-to-parallel-fixed", f"the fingertips are seen edge-on in the {cam} camera")
+        return None
     return -t if like is not None and float(t @ like) < 0 else t     # a line: keep the sense of the last look
 
 
@@ -82,7 +83,7 @@ def _table_angle(M_inv: np.ndarray, v: np.ndarray) -> float:
                  "degree for degree", "the cameras do not move", "the block is a cube"),
     uses=("locate-hand-stereo", "hand-rotate"),
     failures=("no top edge of the block seen", "the fingertips edge-on in the chosen camera",
-              "not parallel after 3 corrections"),
+              "not parallel after 4 corrections"),
     requires=("camera-sees-hand", "hand-empty"),
     knows=("threshold: parallel within 2°", "size: the probing turn, 30°"), senses=("camera",),
     coupling=("closed-loop", "each rotation", "the fingertip line is parallel to a face"),
@@ -91,27 +92,48 @@ def _table_angle(M_inv: np.ndarray, v: np.ndarray) -> float:
 )
 def hand_rotate_to_parallel_fixed(ctx, p: BlockHandle, servo: StereoServo) -> float:
     arm = motor_arm(ctx, "hand-rotate-to-parallel-fixed")
-    cam, edge = block_edge(ctx, p)
-    t0 = _tips(ctx, servo, cam)
-    ctx.call("hand-rotate", PROBE)
-    arm.wait()
-    servo.rotations += 1
-    t1 = _tips(ctx, servo, cam, t0)
-    a = math.radians(PROBE)
-    M = np.column_stack([t0, (t1 - math.cos(a) * t0) / math.sin(a)])
-    if abs(np.linalg.det(M)) < 1e-6 * float(t0 @ t0):
-        raise ModuleFailure("hand-rotate-to-parallel-fixed", "the probing turn did not show in the image")
-    M_inv = np.linalg.inv(M)
-    target = _table_angle(M_inv, edge)
-    theta, total, t = PROBE, PROBE, t1
+    edges = block_edges(ctx, p)
+    servo.hand = ctx.call("locate-hand-stereo", servo.hand, None)
+    spans = {c: float(np.linalg.norm(servo.hand.tips[c].vector)) for c in CAMERAS}
+    usable = [ce for ce in edges if spans[ce[0]] >= 2 * MIN_SPAN]
+    if not usable:
+        raise ModuleFailure("hand-rotate-to-parallel-fixed", "the fingertips are seen edge-on in every camera "
+                                                             "that sees a top edge of the block")
+    cam, edge = usable[0]
+    seen = [(0.0, _tips(ctx, servo, cam))]
+    theta = total = 0.0
+    for probe in (PROBE, -2.0 * PROBE):     # the other way if the first turn shows the tips edge-on
+        ctx.call("hand-rotate", probe)
+        arm.wait()
+        servo.rotations += 1
+        theta += probe
+        total += probe
+        t = _tips(ctx, servo, cam, seen[-1][1])
+        if t is not None:
+            seen.append((theta, t))
+            break
+    else:
+        raise ModuleFailure("hand-rotate-to-parallel-fixed", f"the fingertips go edge-on in the {cam} camera "
+                                                             f"either way the wrist turns")
     for _ in range(MAX_CORRECTIONS + 1):
-        d = _wrap90(target - _table_angle(M_inv, t))
+        # t(θ) = M (cos θ, sin θ) over every look so far, least squares: the later looks refine M
+        C = np.array([[math.cos(math.radians(a)), math.sin(math.radians(a))] for a, _ in seen])
+        T = np.array([t for _, t in seen])
+        M = np.linalg.lstsq(C, T, rcond=None)[0].T
+        if abs(np.linalg.det(M)) < 1e-6 * float(T[0] @ T[0]):
+            raise ModuleFailure("hand-rotate-to-parallel-fixed", "the probing turn did not show in the image")
+        M_inv = np.linalg.inv(M)
+        d = _wrap90(_table_angle(M_inv, edge) - theta)
         if abs(d) < PARALLEL_TOL:
             return total
         ctx.call("hand-rotate", d)
         arm.wait()
         servo.rotations += 1
+        theta += d
         total += d
-        t = _tips(ctx, servo, cam, t)
+        t = _tips(ctx, servo, cam, seen[-1][1])
+        if t is None:
+            return total        # parallel to an edge square to this camera's view hides a tip: the turn stands
+        seen.append((theta, t))
     raise ModuleFailure("hand-rotate-to-parallel-fixed", f"not parallel after {MAX_CORRECTIONS} corrections "
                                                          f"({d:.1f}° in the {cam} camera)")

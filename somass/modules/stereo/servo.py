@@ -22,7 +22,8 @@ from somass.modules.stereo.views import BlockHandle, StereoServo
 from somass.registry import ModuleFailure, behaviour, param
 
 STOP_PX = 0.6          #: pixels: a horizontal step whose predicted image motion is smaller is "no movement"
-MAX_MOVES = 12         #: hand-move-above-stereo gives up after this many moves
+MAX_MOVES = 16         #: hand-move-above-stereo gives up after this many moves
+MIN_GAIN = 0.25        #: the least share of J⁻¹'s step a move takes once steps stop closing in
 #: A servo step is cut to this share of the image error's length when J⁻¹ asks for more than the
 #: step limit in one go (a move far from where J was made is not linear)
 MAX_STEP_PX = 250.0
@@ -55,6 +56,7 @@ def error(ctx, block: BlockHandle, servo: StereoServo, expect=None) -> np.ndarra
 )
 def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
     expect = None
+    gain, last = 1.0, None
     for moves in range(MAX_MOVES + 1):
         x = error(ctx, p, servo, expect)
         servo.error = x
@@ -66,8 +68,12 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
             return moves
         if moves == MAX_MOVES:
             break
-        if shift > MAX_STEP_PX:
-            v *= MAX_STEP_PX / shift
+        if last is not None and shift > 0.7 * last:
+            gain = max(MIN_GAIN, 0.5 * gain)    # not closing in: backlash or a J made elsewhere; take smaller steps
+        last = shift
+        v *= gain
+        if shift * gain > MAX_STEP_PX:
+            v *= MAX_STEP_PX / (shift * gain)
         ctx.call("hand-move-motors", float(v[0]), float(v[1]), 0.0)
         expect = servo.cal.full @ v
         servo.moves += 1
