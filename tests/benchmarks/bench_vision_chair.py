@@ -63,6 +63,15 @@ class FrameCount:
         self._cls.render = self._render
 
 
+def warm_up(plan: str, cell: str | None) -> None:
+    """Imports, the plan parser and a first frame, so the first seed's time is its own."""
+    from sim.cell import build
+    from somass.run import prepare
+
+    prepare(plan, cell=cell, shape=str(CHAIR), seed=0)
+    build(cell, 0).rig.camera.grab()
+
+
 def one_chair(plan: str, seed: int, cell: str | None) -> dict:
     """Run the plan on *seed*; its verdict, wall and CPU seconds, frames rendered and simulated seconds."""
     from somass.cli import open_session
@@ -87,7 +96,7 @@ def main() -> None:
     seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
     with tempfile.TemporaryDirectory() as tmp:
         plan = plan_chair(tmp)
-        one_chair(plan, seeds[0], a.cell)           # imports and first-use caches, not timed
+        warm_up(plan, a.cell)
         prof = cProfile.Profile() if a.profile else None
         rows = []
         for seed in seeds:
