@@ -11,7 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from somass.cli import cli
-from tests.trials.browser import blank, open_page
+from .browser import blank, open_page
 
 #: src= or href= pointing anywhere but into the page (an external resource the page would load).
 EXTERNAL = re.compile(r"""(?:src|href)\s*=\s*["']?\s*(?:https?:)?//""", re.IGNORECASE)

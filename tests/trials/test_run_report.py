@@ -14,8 +14,8 @@ import pytest
 from click.testing import CliRunner
 
 from somass.cli import cli
-from tests.trials.browser import blank, open_page
-from tests.trials.test_reports_browser import EXTERNAL
+from .browser import blank, open_page
+from .test_reports_browser import EXTERNAL
 
 REACH_PLAN = "CALL sinit()\nCALL reach(b4.get)\n"
 
