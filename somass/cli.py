@@ -714,6 +714,65 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
 
 
 
+def _stereo_trials(cell: str, seed: int, lean: float | None):
+    """The trial factory of the stereo stacking test: the composition root builds each trial's cell."""
+    from sim.stereo_trial import trial
+    from somass.experiments.stereo_stack import StackSetup
+
+    def make(i: int) -> StackSetup:
+        sc, grasps, verified, frames, sim_time, blind = trial(cell, seed + i, lean)
+        return StackSetup(sc.devices, sc.locations["place"], sc.locations["view"], grasps, verified, frames,
+                          sim_time, blind)
+    return make
+
+
+@experiment_group.command("stereo-stack")
+@click.option("-n", "n", type=click.IntRange(min=1), default=10, show_default=True,
+              help="Number of stacks (the thesis made 10).")
+@click.option("--seed", type=int, default=1000, show_default=True,
+              help="The first stack's seed; stack i has seed SEED+i (1000 on: seeds nobody tuned on).")
+@click.option("--cell", "cell", default="stereo", show_default=True, help="The cell file or bundled cell name.")
+@click.option("--blind", is_flag=True, help="Also send the RTX to each block by its own kinematics (§5.6).")
+@click.option("--lean", type=click.FloatRange(min=0.0, max=30.0), default=None,
+              help="Fix the lean of the RTX's vertical axis (degrees; default: drawn per seed, 0-5).")
+@click.option("--json", "as_json", is_flag=True, help="Print the stacks as JSON; the last line is the summary.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
+def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: float | None, as_json: bool,
+                     output: str | None) -> None:
+    """The stacking test of chapter 5 (thesis §5.5): grasp error and yaw from the truth at each grasp, moves per
+    pick, stacks verified, the vision rate; with --blind, the RTX's kinematics alone beside it (§5.6)."""
+    import json
+
+    from somass.atomic import OutputError, check_parent, write_text
+    from somass.experiments import stereo_stack as ss
+
+    if output is not None:
+        try:
+            check_parent(output)
+        except OutputError as exc:
+            _fail_output(exc)
+    make = _stereo_trials(str(_data_path("cell", cell)), seed, lean)
+
+    def progress(items):
+        with click.progressbar(items, label="stereo stacks", file=sys.stderr) as bar:
+            yield from bar
+
+    report = ss.run(n, make, seed=seed, blind=blind, progress=progress)
+    if output is not None:
+        try:
+            write_text(output, ss.csv_text(report))
+        except OutputError as exc:
+            click.echo(str(exc), err=True)
+            raise SystemExit(EXIT_FAILED)
+    if as_json:
+        for row in ss.rows(report):
+            click.echo(json.dumps(row))
+        click.echo(json.dumps(report.summary()))
+    else:
+        click.echo(ss.table(report))
+    raise SystemExit(EXIT_OK if report.summary()["verified"] == n else EXIT_FAILED)
+
+
 @experiment_group.command("vision-assembly")
 @click.option("--plans", "n_plans", type=click.IntRange(min=1, max=8), default=6, show_default=True,
               help="How many figures: the chair, then the other bundled ones by name (the thesis ran 6 plans).")

@@ -10,7 +10,11 @@ horizontal and vertical motions holds (§7.4: within about ±10°).
 m3 component; the image motion it makes becomes J's m3 column there
 (:func:`~somass.modules.stereo.calibrate.updated`), so the next
 hand-move-above-stereo aligns the hand along the vertical as it looks above
-the block, not as it looked where ``calibrate`` ran.
+the block, not as it looked where ``calibrate`` ran.  With ``broyden``
+(the default, §9.2: "the calibration matrix can be updated on the run")
+every horizontal move corrects J the same way along the move it made:
+``calibrate``'s J is made where the hand starts, up to 15 cm from the
+block in this cell, and the RTX's joint space is far from linear over that.
 """
 from __future__ import annotations
 
@@ -23,6 +27,9 @@ from somass.registry import ModuleFailure, behaviour, param
 
 STOP_PX = 0.6          #: pixels: a horizontal step whose predicted image motion is smaller is "no movement"
 MAX_MOVES = 16         #: hand-move-above-stereo gives up after this many moves
+#: pixels: a move that shifted the hand's image less than this does not correct J (a pixel of centroid noise
+#: or the backlash would be taken for the map)
+MIN_UPDATE_PX = 10.0
 MIN_GAIN = 0.25        #: the least share of J⁻¹'s step a move takes once steps stop closing in
 #: A servo step is cut to this share of the image error's length when J⁻¹ asks for more than the
 #: step limit in one go (a move far from where J was made is not linear)
@@ -57,8 +64,11 @@ def error(ctx, block: BlockHandle, servo: StereoServo, expect=None) -> np.ndarra
 def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
     expect = None
     gain, last = 1.0, None
+    made, before = None, None
     for moves in range(MAX_MOVES + 1):
         x = error(ctx, p, servo, expect)
+        if made is not None and servo.broyden and float(np.linalg.norm((servo.hand.image - before)[:3])) > MIN_UPDATE_PX:
+            servo.cal = updated(servo.cal, made, servo.hand.image - before)    # what the move really did (§9.2)
         servo.error = x
         v = servo.cal.Jinv @ x[:3]
         v[2] = 0.0
@@ -74,6 +84,7 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
         v *= gain
         if shift * gain > MAX_STEP_PX:
             v *= MAX_STEP_PX / (shift * gain)
+        before, made = servo.hand.image, v.copy()
         ctx.call("hand-move-motors", float(v[0]), float(v[1]), 0.0)
         expect = servo.cal.full @ v
         servo.moves += 1

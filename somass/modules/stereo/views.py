@@ -116,6 +116,8 @@ class StereoServo:
     cal: Calibration
     moves: int = 0                 #: servo moves (hand-move-above-stereo and the halvings)
     rotations: int = 0
+    #: hand-move-above-stereo corrects J by each move it sees (Broyden, §9.2); False: one J per pick (§5.3)
+    broyden: bool = True
     #: the last image error (x_L, x_R, y_L, y_R) hand-move-above-stereo saw, block minus hand
     error: np.ndarray | None = None
     log: list[str] = field(default_factory=list)
