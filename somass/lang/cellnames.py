@@ -97,7 +97,7 @@ def load_cell_names(path: str | Path) -> CellNames:
 
 
 def default_cell_path() -> Path:
-    """``plans/cells/default.toml``: from the current folder if there is one, else the bundled copy."""
-    from somass.lang.locate import plans_dir
+    """The cell a command uses when it is given none: the bundled ``default`` (decided in :mod:`somass.data`)."""
+    from somass.data import default_cell
 
-    return plans_dir() / "cells" / "default.toml"
+    return default_cell()

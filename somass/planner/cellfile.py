@@ -118,7 +118,7 @@ def load_planner_cell(path: str | Path) -> PlannerCell:
 
 
 def default_cell_path() -> Path:
-    """The cell ``somass check`` uses by default (plans/cells/default.toml)."""
-    from somass.lang.locate import plans_dir
+    """The cell a command uses when it is given none: the bundled ``default`` (decided in :mod:`somass.data`)."""
+    from somass.data import default_cell
 
-    return plans_dir() / "cells" / "default.toml"
+    return default_cell()

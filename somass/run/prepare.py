@@ -59,7 +59,7 @@ def _check(path: Path, cell_path: Path) -> tuple[ast.Program, list[str], str]:
     from somass.lang.errors import PlanError
     from somass.lang.parser import parse, split_lines
     from somass.lang.source import read_plan
-    from somass.registry import default_registry
+    from somass.registry import FamilyImportError, default_registry
 
     try:
         names = load_cell_names(cell_path)
@@ -68,6 +68,8 @@ def _check(path: Path, cell_path: Path) -> tuple[ast.Program, list[str], str]:
         lines = split_lines(text)
         diags = check_program(program, lines, default_registry(), names)
     except PlanError as e:
+        raise RunError(str(e)) from None
+    except FamilyImportError as e:     # a module family that fails to import is named, never a traceback
         raise RunError(str(e)) from None
     if diags:
         raise RunError("\n".join(d.format() for d in diags))
