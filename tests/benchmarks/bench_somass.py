@@ -11,7 +11,10 @@ disturbance (the issue's ±30 mm / ±40°).
 1989, §4.1.2) with the sweeping edge: the bottom layer pushed from +x and +y
 to the unpadded figure's faces (+1 mm).  It prints the position errors
 against the unpadded figure and the padded plan before and after, per part:
-the evidence for leaving patting out (docs/execution.md).
+the trial that showed why a pat of the bottom layer alone cannot work
+(docs/execution.md, "Patting"; the hand at 100 mm also lets the fingers push
+the top levels).  ``zpat`` and ``somass plan --pat`` are measured by
+``bench_pat.py``.
 
     python tests/benchmarks/bench_somass.py [--n 100] [--yaw 15] [--figures] [--plan FILE] [--pat-experiment]
 """
@@ -137,7 +140,7 @@ def main() -> None:
     ap.add_argument("--yaw", type=float, default=15.0, help="± degrees part disturbance")
     ap.add_argument("--figures", action="store_true", help="plan and run every figure under plans/shapes")
     ap.add_argument("--plan", type=Path, default=ROOT / "plans" / "chair.txt")
-    ap.add_argument("--pat-experiment", action="store_true", help="try a closing pat after the plan (left out)")
+    ap.add_argument("--pat-experiment", action="store_true", help="try a trial bottom-layer pat after the plan")
     a = ap.parse_args()
     dist = (a.xy, a.yaw)
     print(f"disturbance ±{a.xy:g} mm, ±{a.yaw:g} deg; {a.n} seeds")
