@@ -30,7 +30,8 @@ def _mask(text: str) -> list[str]:
         line = re.sub(r"wall time [0-9.]+ s", "wall time <W> s", line)
         m = re.match(r"^(\s*\d+\s+[-0-9.na]+)\s+([0-9.]+)(  .*)$", line)
         if m:
-            line = m.group(1) + " " + "<W>".rjust(len(m.group(2))) + m.group(3)
+            # one placeholder whatever the wall time's width (a loaded machine passes 10 s and 100 s)
+            line = m.group(1) + "  <W>" + m.group(3)
         out.append(line.replace(CHAIR, "<bundled chair>"))
     return out
 
