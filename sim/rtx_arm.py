@@ -53,6 +53,10 @@ from sim.world import World
 from somass.geometry import Transform
 
 G_PER_KG = 1000.0
+#: Each kinematic error (link lengths, joint zeros at the 253 mm links, the column's foot) is drawn within
+#: ± this share of ``accuracy``: with 3 mm, the blind grasps of ``somass experiment stereo-stack --blind``
+#: land 3.6 mm off on average on seeds 0-19 (§5.6: "no better than within 3-4 mm"), set by that measurement.
+KIN = 0.7
 
 
 @dataclass(frozen=True)
@@ -117,11 +121,11 @@ class RTXArmErrors:
         lean_deg = float(rng.uniform(*r.lean))
         az = float(rng.uniform(0.0, 360.0))
         return RTXArmErrors(
-            d_upper=float(rng.uniform(-0.4, 0.4) * a), d_fore=float(rng.uniform(-0.4, 0.4) * a),
-            zero1=float(math.degrees(rng.uniform(-0.3, 0.3) * a / 253.0)),
-            zero2=float(math.degrees(rng.uniform(-0.3, 0.3) * a / 253.0)),
+            d_upper=float(rng.uniform(-KIN, KIN) * a), d_fore=float(rng.uniform(-KIN, KIN) * a),
+            zero1=float(math.degrees(rng.uniform(-KIN, KIN) * a / 253.0)),
+            zero2=float(math.degrees(rng.uniform(-KIN, KIN) * a / 253.0)),
             zero_w=float(rng.uniform(-0.5, 0.5)),
-            base=(float(rng.uniform(-0.3, 0.3) * a), float(rng.uniform(-0.3, 0.3) * a)),
+            base=(float(rng.uniform(-KIN, KIN) * a), float(rng.uniform(-KIN, KIN) * a)),
             lean=lean_deg if lean is None else float(lean), lean_azimuth=az,
             repeat_sd=float(repeatability) / 2.0, large=max(0.0, r.large - a),
             backlash=(float(rng.uniform(*r.backlash)), float(rng.uniform(*r.backlash)),

@@ -39,7 +39,7 @@ LEAN_LIMIT = 15.0
                  "the robot's vertical axis is within about ±10° of vertical (§7.4)",
                  "the block has not moved since get-three-blocks saw it", "the cameras do not move"),
     uses=("find-hand-stereo", "calibrate", "hand-move-above-stereo", "hand-move-down-half-stereo",
-          "hand-rotate-to-parallel-fixed", "locate-hand-stereo", "find-block-stereo", "hand-move-motors",
+          "hand-rotate-to-parallel-fixed", "hand-move-motors",
           "open-fingers", "close-fingers"),
     failures=("the vertical axis leans beyond what move-above-then-down-half tolerates",
               "the fingers closed on nothing", "(and its callees': J ill-conditioned, the servo not converging, "
