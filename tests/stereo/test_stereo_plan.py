@@ -52,3 +52,14 @@ def test_the_experiment_prints_its_summary_as_the_last_json_line(tmp_path):
     assert s["n"] == 1 and s["verified"] == 1 and s["failures"] == 0 and r.exit_code == 0
     assert s["grasps"] == 3 and s["max_position_error_mm"] < 5.0 and s["max_orientation_error_deg"] < 10.0
     assert out.read_text().count("\n") == 4
+
+
+def test_the_servo_knows_no_kinematics():
+    """Only the blind stacking moves use the controller's Cartesian kinematics; the servo moves motors (§5.6)."""
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2] / "somass" / "modules" / "stereo"
+    for f in sorted(root.glob("*.py")):
+        text = f.read_text()
+        assert "import sim" not in text and "from sim" not in text, f
+        if f.name != "put_on.py":
+            assert ".here()" not in text and ".move_to(" not in text and ".move(" not in text, f
