@@ -20,6 +20,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+#: How many plans the wheel bundles: every plan in the checkout's plans/ (somass check with no path checks them all).
+BUNDLED_PLANS = len([p for p in (ROOT / "plans").iterdir() if p.suffix in (".txt", ".plan", ".v2")])
 
 #: What a wheel is built from (a copy, so the build leaves nothing in the shared checkout).
 SOURCES = ("setup.py", "pyproject.toml", "README.md", "somass", "sim", "grammar", "plans")
@@ -83,7 +85,7 @@ def test_the_bundled_data_comes_from_the_installed_package(installed):
     (["run", "chair", "--cell", "reach", "--seed", "4"], 0, "verified: the assembly is the target figure"),
     (["solve", "chair", "--count"], 0, "chair: 130 unique, 260 labelled solutions"),
     (["solve", "plans/shapes/cube.shape", "--count"], 0, "cube: 240 unique, 11520 labelled solutions"),
-    (["check"], 0, "3 plan(s) checked: 0 with problems"),
+    (["check"], 0, f"{BUNDLED_PLANS} plan(s) checked: 0 with problems"),
     (["render", "-o", "r.png"], 0, "wrote r.png (512x512"),
     (["render", "--cell", "reach", "-o", "r2.png"], 0, "wrote r2.png (512x512"),
     (["experiment", "reach-accuracy", "-n", "1"], None, "reach"),
