@@ -86,9 +86,10 @@ def _closed_fingers_over_the_top(sc, part: str, ctx):
     return top, ax, far
 
 
-@pytest.mark.parametrize("off", [-5.0, 2.5, 6.0])
+@pytest.mark.parametrize("off", [-5.0, 2.5, 6.0, 12.0, -14.0])
 def test_hand_feel_edge_finds_the_far_edge_the_camera_misplaced(off):
-    """The camera put the far edge *off* mm out along the hand's x: the touch finds it to under a mm."""
+    """The camera put the far edge *off* mm out along the hand's x: the touch finds it to under a mm
+    (beyond the first ±8 mm it looks further, as it had to at seed 337 of the reach cell)."""
     sc, _ = trial(None, 5, "b3")
     ctx = Context(sc.devices)
     top, ax, far = _closed_fingers_over_the_top(sc, "b3", ctx)

@@ -23,6 +23,9 @@ FEEL_REACH = 2.0        #: cubes: the furthest feel-across steps each way before
 #: mm either side of the camera's far edge that hand-feel-edge looks for it: reach's worst position error on
 #: the §4.7 set-up is 3.2 mm and on the chair's 5.3 mm (seeds 0-59 of both cells, before this module)
 EDGE_SEARCH = 8.0
+#: mm: the furthest from the camera's edge that hand-feel-edge looks, a search width at a time; further, the
+#: camera's edge was not this face's (a location a cube off is a named failure, not an answer)
+EDGE_REACH = 24.0
 EDGE_RES = 0.5          #: mm: hand-feel-edge halves the interval until it is this short (the gaps are 2 mm)
 
 
@@ -134,8 +137,8 @@ def feel_across(ctx, top: float, across: np.ndarray) -> float | None:
     assumptions=("the hand is empty and above the top face, its x axis across the edge (hand-rotate-to-parallel)",
                  "beyond the far edge nothing is as high as the top face (the grasped cube is the top one, §4.6)"),
     uses=("hand-move",),
-    failures=("the fingers are not on the top face 8 mm inside the edge the camera saw",
-              "the fingers are still on the top face 8 mm beyond the edge the camera saw",
+    failures=("the fingers are not on the top face 24 mm inside the edge the camera saw",
+              "the fingers are still on the top face 24 mm beyond the edge the camera saw",
               "touched something well above the part's top"),
     requires=("hand-empty",),
     knows=("threshold: the edge found to 0.5 mm",),
@@ -177,11 +180,23 @@ def hand_feel_edge(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -> np
     try:
         lo, hi = -EDGE_SEARCH, EDGE_SEARCH
         if not on(lo):
-            raise ModuleFailure("hand-feel-edge", f"the fingers are not on the top face {EDGE_SEARCH:.0f} mm "
-                                                  "inside the edge the camera saw")
-        if on(hi):
-            raise ModuleFailure("hand-feel-edge", f"the fingers are still on the top face {EDGE_SEARCH:.0f} mm "
-                                                  "beyond the edge the camera saw")
+            # the edge is further in than the camera saw: look further in, a search width at a time
+            while True:
+                lo, hi = lo - EDGE_SEARCH, lo
+                if -lo > EDGE_REACH:
+                    raise ModuleFailure("hand-feel-edge", f"the fingers are not on the top face {EDGE_REACH:.0f} mm "
+                                                          "inside the edge the camera saw")
+                if on(lo):
+                    break
+        elif on(hi):
+            # the edge is further out than the camera saw (seed 337 of the reach cell): look further out
+            while True:
+                lo, hi = hi, hi + EDGE_SEARCH
+                if hi > EDGE_REACH:
+                    raise ModuleFailure("hand-feel-edge", f"the fingers are still on the top face {EDGE_REACH:.0f} "
+                                                          "mm beyond the edge the camera saw")
+                if not on(hi):
+                    break
         while hi - lo > EDGE_RES:
             mid = 0.5 * (lo + hi)
             if on(mid):

@@ -47,7 +47,7 @@ def reach_run(ctx, p: Transform) -> ReachResult:
               "find-fingertips: the fingertips are too small in the image",
               "hand-approach: the camera is near the horizontal",
               "head-find-view: the view is still steeper than 50° after 6 moves",
-              "hand-feel-edge: the top face's far edge is not within 8 mm of where the camera saw it"),
+              "hand-feel-edge: the top face's far edge is not within 24 mm of where the camera saw it"),
     requires=("hand-empty", "part-near-nominal(p)"),
     ensures=("part-at-nominal(p)", "hand-near(p)", "camera-aimed-at(p)", "camera-sees-hand", "T-valid"),
     knows=("location: p, the part's nominal location", "location: the meeting place, in hand and in head coordinates",
