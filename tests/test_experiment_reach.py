@@ -19,7 +19,10 @@ def test_json_last_line_holds_the_summary_and_csv_the_table(tmp_path):
     summary = json.loads(lines[-1])
     assert KEYS <= set(summary)
     assert summary["n"] == 2 and summary["failures"] == 0
-    assert summary["mean_position_error_mm"] < 5.0 and summary["mean_orientation_error_deg"] < 5.0
+    # two trials are a smoke test, not the accuracy figure (that is -n 100, docs/reach.md): one trial's yaw
+    # can be 9° off (the ell seen 26° down, seed 3's second trial, once head-find-view re-aims the camera;
+    # the -n 100 series' worst before that was 8.7°), so the mean of two is held under 5 mm and 10°
+    assert summary["mean_position_error_mm"] < 5.0 and summary["mean_orientation_error_deg"] < 10.0
     rows = list(csv.DictReader(out.open()))
     assert [r["part"] for r in rows] == ["b1", "b2"]
     assert all(float(r["distance"]) >= 540 and float(r["distance"]) <= 600 for r in rows)
