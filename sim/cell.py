@@ -62,10 +62,10 @@ def make_parts(spec: CellSpec, seed: int, disturbance: tuple[float, float] | Non
     return parts
 
 
-def build(cell: str | Path | CellSpec | None = None, seed: int = 0,
+def build(cell: str | Path | CellSpec, seed: int = 0,
           disturbance: tuple[float, float] | None = None, cameras: bool = True,
           lean: float | None = None) -> SimCell:
-    """Build the cell *cell* (a path, a parsed spec, or None for the default) for *seed*.
+    """Build the cell *cell* (a path or a parsed spec) for *seed*.
 
     The devices are those the cell file's ``[devices]`` declare: the
     manipulator (its arm, gripper and edge), and, through ``sim.rig``, the

@@ -29,10 +29,6 @@ from somass.cellfile import (CellDocument, CellFileError, DeviceDecl, NominalCel
 from somass.cellfile.load import EDGE_KEYS, HAND_KEYS, NOMINAL_KEYS
 from somass.cellfile.schema import Bound, Reader
 
-#: The default cell inside the source tree.  Where the bundled cells live for an installed package is the
-#: data lookup's business (``somass/cli.py``); this is the fallback for ``build(None)`` and the tests.
-DEFAULT_CELL = Path(__file__).resolve().parents[1] / "plans" / "cells" / "default.toml"
-
 #: The one error type of cell files (the name sim callers have always caught).
 CellError = CellFileError
 
@@ -217,6 +213,11 @@ def parse(text: str, path: str = "<cell>") -> CellSpec:
     return spec_of(parse_document(text, path))
 
 
-def load(path: str | Path | None = None) -> CellSpec:
-    """Read a cell file (the default cell when *path* is None)."""
-    return spec_of(read_document(path if path is not None else DEFAULT_CELL))
+def load(path: str | Path) -> CellSpec:
+    """Read a cell file.
+
+    The simulator is always told which file: where the bundled cells are, and
+    which is the default, is decided once on the software side
+    (``somass.data.default_cell()``, asked by the composition root).
+    """
+    return spec_of(read_document(path))

@@ -54,7 +54,7 @@ def with_camera(spec: CellSpec, camera: dict[str, Any]) -> CellSpec:
     return spec.with_tables(camera=table)
 
 
-def trial(cell: str | Path | CellSpec | None, seed: int, part: str, max_rotation: float = 15.0,
+def trial(cell: str | Path | CellSpec, seed: int, part: str, max_rotation: float = 15.0,
           max_xy: float = XY, alone: bool = True, pitch: tuple[float, float] = PITCH,
           camera: dict[str, Any] | None = None, raw: dict[str, Any] | None = None) -> tuple[SimCell, Placement]:
     """Build the cell for one accuracy trial on *part*, with the camera drawn from §4.7's ranges.

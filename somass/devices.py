@@ -287,24 +287,10 @@ class Cell:
                  heads: Mapping[str, CameraHead] | None = None, cameras: Mapping[str, Camera] | None = None,
                  carriers: Mapping[str, str] | None = None, primary: str | None = None, name: str = "cell",
                  hand_shape: HandShape | None = None,
-                 locations: Mapping[str, Transform] | None = None, constants: Mapping[str, float] | None = None,
-                 head: CameraHead | None = None, camera: Camera | None = None,
-                 left: Camera | None = None, right: Camera | None = None):
+                 locations: Mapping[str, Transform] | None = None, constants: Mapping[str, float] | None = None):
         heads_d = dict(heads or {})
         cams_d = dict(cameras or {})
         carry_d = dict(carriers or {})
-        if head is not None:
-            heads_d.setdefault(PRIMARY_HEAD, head)
-        if camera is not None:
-            cams_d.setdefault(PRIMARY_CAMERA, camera)
-            if head is not None:
-                carry_d.setdefault(PRIMARY_CAMERA, PRIMARY_HEAD)
-            if primary is None:
-                primary = PRIMARY_CAMERA
-        for side, cam in (("left", left), ("right", right)):
-            if cam is not None:
-                cams_d.setdefault(side, cam)
-                carry_d.setdefault(side, STEREO_HEAD)
         for cam, carrier in carry_d.items():
             if cam not in cams_d:
                 raise ValueError(f"carriers names a camera {cam!r} the cell does not have")
@@ -348,33 +334,3 @@ class Cell:
             raise MissingDevice(self.name, f"head carrying the camera {key!r}", None, self.heads,
                                 detail=f"that camera is fixed; its heads: {heads}")
         return self.heads[head]
-
-    # --- the single-rig names, kept while modules move to the accessors ----------
-    @property
-    def head(self) -> CameraHead | None:
-        """The head carrying the primary camera, or None (compatibility: use ``Context.head_of()``)."""
-        if self.primary is None:
-            return self.heads.get(PRIMARY_HEAD)
-        name = self.carriers.get(self.primary)
-        return self.heads.get(name) if name is not None else None
-
-    @property
-    def camera(self) -> Camera | None:
-        """The primary camera, or None (compatibility: use ``Context.camera()``)."""
-        return self.cameras.get(self.primary) if self.primary is not None else None
-
-    @property
-    def left(self) -> Camera | None:
-        """The camera named ``left``, or None (compatibility: use ``Context.camera("left")``)."""
-        return self.cameras.get("left")
-
-    @property
-    def right(self) -> Camera | None:
-        """The camera named ``right``, or None (compatibility: use ``Context.camera("right")``)."""
-        return self.cameras.get("right")
-
-
-#: The names the single-rig keywords map to: chapter 4's RTX and its camera, chapter 6's stereo head.
-PRIMARY_HEAD = "rtx"
-PRIMARY_CAMERA = "eye"
-STEREO_HEAD = "stereo"

@@ -18,6 +18,7 @@ from somass.cellfile import CellFileError, DeviceDecl, HeadDecl, load_cell, pars
 from somass.cli import cli
 from somass.context import Context
 from somass.devices import Cell, HandShape, MissingDevice
+from somass.data import default_cell
 
 ROOT = Path(__file__).resolve().parents[1]
 CELLS = Path(__file__).resolve().parent / "cells"
@@ -29,7 +30,7 @@ def test_the_bundled_cells_keep_chapter_4s_rig():
         d = load_cell(ROOT / "plans" / "cells" / f"{name}.toml").devices
         assert d == DeviceDecl() == DeviceDecl("adept", (HeadDecl("rtx", ("eye",)),
                                                          HeadDecl("stereo", ("left", "right"))), (), "eye")
-    c = build(None, 3)
+    c = build(default_cell(), 3)
     dv = c.devices
     assert set(dv.heads) == {"rtx", "stereo"} and set(dv.cameras) == {"eye", "left", "right"}
     assert dict(dv.carriers) == {"eye": "rtx", "left": "stereo", "right": "stereo"} and dv.primary == "eye"
@@ -95,7 +96,7 @@ def test_the_accessors_hand_over_the_named_devices():
                         hand_shape=HandShape(finger_thickness=5.0)))
     assert ctx.camera() is eye and ctx.camera("eye") is eye and ctx.head_of() is head
     assert ctx.carried_camera() == (head, eye) and ctx.hand_shape.finger_thickness == 5.0
-    assert ctx.cell.head is head and ctx.cell.camera is eye        # the single-rig names, kept for now
+    assert not hasattr(ctx.cell, "camera") and not hasattr(ctx.cell, "head")   # devices by name only
 
 
 def test_a_module_on_a_cell_without_its_camera_fails_by_name(tmp_path):

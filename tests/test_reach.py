@@ -23,6 +23,7 @@ from somass.modules.single.servoing import hand_move_above
 from somass.modules.single.tracking import hand_move_track, settle_tips
 from somass.modules.single.views import Servo
 from somass.registry import ModuleFailure, Ref
+from somass.data import default_cell
 
 
 def _err(r, t):
@@ -31,7 +32,7 @@ def _err(r, t):
 
 @pytest.mark.parametrize("seed, part", [(11, "b4"), (12, "b7"), (13, "b6"), (14, "b3")])
 def test_reach_puts_the_hand_on_the_part(seed, part):
-    sc, _ = trial(None, seed, part)
+    sc, _ = trial(default_cell(), seed, part)
     ctx = Context(sc.devices)
     r = reach_run(ctx, sc.devices.locations[f"{part}.get"])
     pos, rot = _err(r, truth(sc, part))
@@ -43,7 +44,7 @@ def test_reach_puts_the_hand_on_the_part(seed, part):
 
 
 def test_reach_writes_the_part_location_back_by_reference():
-    sc, _ = trial(None, 15, "b5")
+    sc, _ = trial(default_cell(), 15, "b5")
     box = {"p": sc.devices.locations["b5.get"]}
     ref = Ref("b5.get", lambda: box["p"], lambda v: box.__setitem__("p", v))
     reach(Context(sc.devices), ref)
@@ -55,7 +56,7 @@ def test_reach_writes_the_part_location_back_by_reference():
 
 def test_reach_never_needs_the_camera_pose():
     """Move the camera between two runs: the same part, found the same from both places."""
-    spec = load(None)
+    spec = load(default_cell())
     found = []
     for k, shift in enumerate(([0.0, 0.0], [70.0, -90.0])):
         sc, pl = trial(spec, 21, "b4")          # the same seed: the part lies in the same place
@@ -63,7 +64,7 @@ def test_reach_never_needs_the_camera_pose():
             target = sc.rig.placement.target
             moved = with_camera(spec, {"target": [target[0] + shift[0], target[1] + shift[1], target[2]]})
             sc, pl = trial(moved, 21, "b4", camera={"yaw": [8.0, 8.0], "distance": [620.0, 620.0]})
-        eye = sc.devices.camera.lens.position
+        eye = sc.devices.camera_named().lens.position
         found.append((reach_run(Context(sc.devices), sc.devices.locations["b4.get"]), truth(sc, "b4"), eye))
     (r1, t1, e1), (r2, t2, e2) = found
     assert np.linalg.norm(e1 - e2) > 50.0                         # the camera really moved
@@ -74,12 +75,12 @@ def test_reach_never_needs_the_camera_pose():
 
 
 def test_find_part_returns_the_top_edge_and_head_follow_hand_to_ends_with_the_part_in_view():
-    sc, _ = trial(None, 31, "b7")
+    sc, _ = trial(default_cell(), 31, "b7")
     ctx = Context(sc.devices)
     meeting(ctx)
     sc.devices.hand.speed = SPEED
     head_follow_hand_to(ctx, sc.devices.locations["b7.get"])
-    lens = sc.devices.camera.lens
+    lens = sc.devices.camera_named().lens
     part = sc.world.parts["b7"]
     assert lens.sees((part.x, part.y, part.top), margin=20)
     view = find_part(ctx)
@@ -102,7 +103,7 @@ def test_find_part_returns_the_top_edge_and_head_follow_hand_to_ends_with_the_pa
 ])
 def test_failure_conditions_are_named(kw, module):
     """§4.7's failure conditions end in a named failure, never in a wrong answer."""
-    sc, _ = trial(None, 7, "b4", **kw)
+    sc, _ = trial(default_cell(), 7, "b4", **kw)
     with pytest.raises(ModuleFailure) as exc:
         reach_run(Context(sc.devices), sc.devices.locations["b4.get"])
     assert exc.value.module in module, str(exc.value)
@@ -111,7 +112,7 @@ def test_failure_conditions_are_named(kw, module):
 def test_reach_is_deterministic():
     out = []
     for _ in range(2):
-        sc, _ = trial(None, 41, "b1")
+        sc, _ = trial(default_cell(), 41, "b1")
         out.append(reach_run(Context(sc.devices), sc.devices.locations["b1.get"]))
     assert out[0] == out[1]
 
@@ -119,7 +120,7 @@ def test_reach_is_deterministic():
 @pytest.mark.parametrize("start", [(18.0, -12.0), (-15.0, 20.0), (25.0, 5.0)])
 def test_hand_move_above_converges_from_random_starts(start):
     """Equations 4.1-4.5 on the cell: from T₁ (the fingertip vector), back to an image point in a few moves."""
-    sc, _ = trial(None, 51, "b3")
+    sc, _ = trial(default_cell(), 51, "b3")
     ctx = Context(sc.devices)
     hand = sc.devices.hand
     meeting(ctx)

@@ -17,6 +17,7 @@ from somass.modules.single import servo as sv
 from somass.modules.single import view as V
 from somass.modules.single.design import SPEED
 from somass.registry import ModuleFailure
+from somass.data import default_cell
 
 
 def _elevation_of_hand(sc) -> float:
@@ -39,7 +40,7 @@ def _hand_over_part(sc, part: str, ctx) -> Transform:
 
 def test_a_steep_camera_is_moved_back_to_a_view_of_50_degrees():
     """From 72° above (the default cell's RTX over a part below it), head-find-view moves the camera back."""
-    sc, _ = trial(None, 3, "b4", pitch=(72.0, 72.0))
+    sc, _ = trial(default_cell(), 3, "b4", pitch=(72.0, 72.0))
     ctx = Context(sc.devices)
     _hand_over_part(sc, "b4", ctx)
     ctx.call("head-look-down")
@@ -48,11 +49,11 @@ def test_a_steep_camera_is_moved_back_to_a_view_of_50_degrees():
     after = _elevation_of_hand(sc)
     assert before > 62.0
     assert el <= V.VIEW_STEEP and after < 56.0, (before, el, after)
-    assert sc.devices.camera.lens.sees(sc.world.hand_pose.position, margin=10)
+    assert sc.devices.camera_named().lens.sees(sc.world.hand_pose.position, margin=10)
 
 
 def test_a_view_already_low_enough_is_left_alone():
-    sc, _ = trial(None, 3, "b4", pitch=(30.0, 30.0))
+    sc, _ = trial(default_cell(), 3, "b4", pitch=(30.0, 30.0))
     ctx = Context(sc.devices)
     _hand_over_part(sc, "b4", ctx)
     ctx.call("head-look-down")
@@ -64,7 +65,7 @@ def test_a_view_already_low_enough_is_left_alone():
 
 def test_a_view_it_cannot_lower_fails_by_name(monkeypatch):
     monkeypatch.setattr(V, "VIEW_MOVES", 0)
-    sc, _ = trial(None, 3, "b4", pitch=(72.0, 72.0))
+    sc, _ = trial(default_cell(), 3, "b4", pitch=(72.0, 72.0))
     ctx = Context(sc.devices)
     _hand_over_part(sc, "b4", ctx)
     ctx.call("head-look-down")
@@ -90,7 +91,7 @@ def _closed_fingers_over_the_top(sc, part: str, ctx):
 def test_hand_feel_edge_finds_the_far_edge_the_camera_misplaced(off):
     """The camera put the far edge *off* mm out along the hand's x: the touch finds it to under a mm
     (beyond the first ±8 mm it looks further, as it had to at seed 337 of the reach cell)."""
-    sc, _ = trial(None, 5, "b3")
+    sc, _ = trial(default_cell(), 5, "b3")
     ctx = Context(sc.devices)
     top, ax, far = _closed_fingers_over_the_top(sc, "b3", ctx)
     felt = ctx.call("hand-feel-edge", top, ax, far + off * ax)
@@ -100,7 +101,7 @@ def test_hand_feel_edge_finds_the_far_edge_the_camera_misplaced(off):
 @pytest.mark.parametrize("off", [-30.0, 30.0])
 def test_an_edge_a_cube_off_fails_by_name(off):
     """A location a cube from the part's (what zput found 30 mm too high): hand-feel-edge says so."""
-    sc, _ = trial(None, 5, "b3")
+    sc, _ = trial(default_cell(), 5, "b3")
     ctx = Context(sc.devices)
     top, ax, far = _closed_fingers_over_the_top(sc, "b3", ctx)
     with pytest.raises(ModuleFailure) as exc:

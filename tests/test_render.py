@@ -11,6 +11,7 @@ from sim.render import ALBEDO, Lamp, Renderer, Sensor, grey
 from sim.rig import attach
 from sim.solid import Solid
 from somass.geometry import Transform
+from somass.data import default_cell
 
 # A view down at 45° onto a few cubes, the lamp to one side: long shadows on the cloth.
 VIEW = PinholeCamera(aimed((0.0, 0.0, 0.0), 700.0, 90.0, 45.0), 900.0, (512, 512))
@@ -121,11 +122,11 @@ def test_the_rig_on_the_real_cell_is_deterministic(seed):
     from sim.cell import build
     frames = []
     for _ in range(2):
-        c = build(None, seed)
+        c = build(default_cell(), seed)
         frames.append((c.rig.camera.grab(), c.rig.camera.grab(colour=True), c.rig.overview.grab(),
                        c.rig.left.grab(window=(10, 20, 64, 48))))
     assert all(np.array_equal(x, y) for x, y in zip(*frames))
-    other = build(None, seed + 1).rig.camera.grab()
+    other = build(default_cell(), seed + 1).rig.camera.grab()
     assert not np.array_equal(frames[0][0], other)
 
 
@@ -289,7 +290,7 @@ def test_the_tight_pressed_face_bound_drops_the_faces_the_bounding_spheres_drop(
     """On the real cell, hand closed on a part and parts stacked: the same faces, fewer pairs looked at."""
     from sim.cell import build
 
-    c = build(None, seed)
+    c = build(default_cell(), seed)
     world = c.world
     stacked = [Solid(Transform.xyz_rz(0.0, 0.0, 15.0 + 30.0 * k, 7.0 * k), (30.0, 30.0, 30.0), "wood", f"s{k}")
                for k in range(3)]
@@ -312,7 +313,7 @@ def tips_on_cube():
 def test_the_world_hands_the_renderer_the_same_cube_solids_while_a_part_lies_still():
     from sim.cell import build
 
-    world = build(None, 2).world
+    world = build(default_cell(), 2).world
     a, b = world.solids(), world.solids()
     wood = [i for i, s in enumerate(a) if s.material == "wood"]
     assert wood and all(a[i] is b[i] for i in wood)

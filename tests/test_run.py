@@ -1,4 +1,4 @@
-"""``somass run`` (issue 5): check first, run, progress per line, score, JSON, trace, frames, exit codes."""
+"""``somass run``: check first, run, progress per line, score, JSON, trace, frames, exit codes."""
 from __future__ import annotations
 
 import json
@@ -10,6 +10,7 @@ from click.testing import CliRunner
 from somass.cli import cli
 from somass.execution import read_target_header, read_vplus, yaw_reading
 from somass.lang.parser import parse
+from somass.data import default_cell
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -174,7 +175,7 @@ def test_the_chair_verifies_with_forty_degree_disturbances(seed):
     text = plan.read_text()
     prog = load_checked(plan, names=load_cell_names(default_cell_path()))
     header, _ = read_target_header(text)
-    c = build(None, seed, disturbance=(30.0, 40.0), cameras=False)
+    c = build(default_cell(), seed, disturbance=(30.0, 40.0), cameras=False)
     ex = execute(prog, c.devices, split_lines(text))
     assert ex.failure is None, str(ex.failure)
     s = score(c.world, Target.from_header(header, c.locations, c.spec.cube))

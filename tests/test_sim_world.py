@@ -13,6 +13,7 @@ from sim.score import Target, score
 from sim.seeds import stream
 from sim.world import World, levels_mask
 from somass.geometry import Transform
+from somass.data import default_cell
 
 BAR = ((0, 0, 0), (1, 0, 0))          # two cubes along x
 ELL = ((0, 0, 0), (1, 0, 0), (0, 0, 1))
@@ -175,7 +176,7 @@ def _sweep_and_pick(seed):
     from somass.context import Context
     from somass.modules import sensorless as m
 
-    c = build(None, seed, cameras=False)
+    c = build(default_cell(), seed, cameras=False)
     ctx = Context(c.devices)
     m.zpatget(ctx, c.locations["b4.get"], Transform.rz(90), -1.5, 0.5, Transform.rz(0), -1.5, 0.5)
     m.zget(ctx, c.locations["b4.get"])
@@ -192,7 +193,7 @@ def test_same_seed_same_trajectory_different_seed_different():
 
 
 def test_build_draws_disturbances_within_range_and_keeps_nominal_locations():
-    c = build(None, 3, disturbance=(10.0, 5.0), cameras=False)
+    c = build(default_cell(), 3, disturbance=(10.0, 5.0), cameras=False)
     spec = c.spec
     for n, ps in spec.parts.items():
         p = c.world.parts[n]
@@ -204,7 +205,7 @@ def test_build_draws_disturbances_within_range_and_keeps_nominal_locations():
 
 
 def test_solids_show_everything():
-    c = build(None, 1, cameras=False)
+    c = build(default_cell(), 1, cameras=False)
     mats = {s.material for s in c.world.solids()}
     owners = {s.owner for s in c.world.solids()}
     assert {"wood", "hand", "finger", "fingertip", "marker", "edge", "regrasp"} <= mats
@@ -212,7 +213,7 @@ def test_solids_show_everything():
     assert sum(1 for s in c.world.solids() if s.material == "wood") == 27
 
 
-DEFAULT = load().raw
+DEFAULT = load(default_cell()).raw
 
 
 @pytest.mark.parametrize("edit,message", [
@@ -225,9 +226,8 @@ DEFAULT = load().raw
     (lambda t: t + "\n[oops\n", "error:"),
 ])
 def test_bad_cell_files_name_the_field(edit, message, tmp_path):
-    from sim.cellfile import DEFAULT_CELL
-
-    text = edit(DEFAULT_CELL.read_text())
+    
+    text = edit(default_cell().read_text())
     f = tmp_path / "x.toml"
     f.write_text(text)
     with pytest.raises(CellError) as exc:

@@ -1,4 +1,4 @@
-"""The SOMASS sensorless modules on the simulated cell (issue 5; thesis §4.1.3, §7.2).
+"""The SOMASS sensorless modules on the simulated cell (thesis §4.1.3, §7.2).
 
 Each module's objective is checked against the truth over seeded
 disturbances; a part beyond zpatget's range makes the next module fail with
@@ -13,6 +13,7 @@ from somass.context import Context
 from somass.geometry import Transform
 from somass.modules import sensorless as m
 from somass.registry import ModuleFailure, Ref, default_registry
+from somass.data import default_cell
 
 RZ = Transform.rz
 #: plan56's sweep arguments, which the default cell's presentations fit (docs/module-arguments.md).
@@ -23,7 +24,7 @@ SWEEPS = {"b1": (RZ(90), -0.5, 1.5, RZ(0), -0.5, 0.5), "b2": (RZ(90), -0.5, 2.5,
 
 
 def _cell(seed, disturbance=None):
-    c = build(None, seed, disturbance=disturbance, cameras=False)
+    c = build(default_cell(), seed, disturbance=disturbance, cameras=False)
     return c, Context(c.devices)
 
 

@@ -27,6 +27,7 @@ from somass.execution import execute, read_target_header
 from somass.lang.cellnames import default_cell_path, load_cell_names
 from somass.lang.check import load_checked
 from somass.lang.parser import split_lines
+from somass.data import default_cell
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -43,7 +44,7 @@ def run(plan: Path, seeds, disturbance) -> dict:
     last_put = max(i for i, ln in enumerate(text.splitlines(), 1) if ln.strip().upper().startswith("CALL ZPUT("))
     out = {"n": 0, "ok": 0, "before": 0.0, "after": 0.0, "topples": 0, "sim": 0.0, "wall": 0.0, "fails": []}
     for seed in seeds:
-        c = build(None, seed, disturbance=disturbance, cameras=False)
+        c = build(default_cell(), seed, disturbance=disturbance, cameras=False)
         target = Target.from_header(header, c.locations, c.spec.cube)
         snap: dict = {}
 

@@ -1,4 +1,4 @@
-"""Physics speed against real time while sweeping seven parts (issue 4 benchmark; goal >= 100x).
+"""Physics speed against real time while sweeping seven parts (goal >= 100x).
 
 Builds the default cell, then runs zpatget (thesis figure 4-6) on each of the
 seven parts in turn, with the thesis's §4.7 disturbances, and prints the
@@ -15,6 +15,7 @@ from sim.cell import build
 from somass.context import Context
 from somass.geometry import Transform
 from somass.modules import sensorless as m
+from somass.data import default_cell
 
 RZ = Transform.rz
 SWEEPS = {"b1": (RZ(90), -0.5, 1.5, RZ(0), -0.5, 0.5), "b2": (RZ(90), -0.5, 2.5, RZ(0), -0.5, 0.5),
@@ -30,7 +31,7 @@ def main() -> None:
     tot_sim = tot_wall = 0.0
     steps = 0
     for seed in range(args.seeds):
-        c = build(None, seed, disturbance=(30.0, 15.0), cameras=False)
+        c = build(default_cell(), seed, disturbance=(30.0, 15.0), cameras=False)
         ctx = Context(c.devices)
         w = c.world
         n0 = w.space.current_time_step

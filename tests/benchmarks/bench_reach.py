@@ -1,4 +1,4 @@
-"""Benchmark: one reach, and one vision-guided chair assembly (issue 7; goal ≤ 5 s for the chair).
+"""Benchmark: one reach, and one vision-guided chair assembly (goal ≤ 5 s for the chair).
 
 Run:  python tests/benchmarks/bench_reach.py [TRIALS] [SEED]
 
@@ -27,10 +27,10 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def one_reach(seed: int, part: str) -> tuple[float, float, int]:
-    sc, _ = trial(None, seed, part)
+    sc, _ = trial(default_cell(), seed, part)
     t0 = time.perf_counter()
     reach_run(Context(sc.devices), sc.devices.locations[f"{part}.get"])
-    return time.perf_counter() - t0, sc.devices.clock.now, sc.devices.camera.grabs
+    return time.perf_counter() - t0, sc.devices.clock.now, sc.devices.camera_named().grabs
 
 
 def main() -> None:

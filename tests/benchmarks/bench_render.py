@@ -1,4 +1,4 @@
-"""Frames per second of the renderer with the full sensor model (issue 4; docs/architecture.md §6).
+"""Frames per second of the renderer with the full sensor model (docs/architecture.md §6).
 
 Renders the default cell's start scene (seven parts, the hand, the edge, the
 regrasp table: what ``World.solids()`` gives) from the RTX camera's seeded
@@ -17,6 +17,7 @@ from sim.camera import PinholeCamera
 from sim.cell import build
 from sim.render import Renderer
 from sim.seeds import stream
+from somass.data import default_cell
 
 
 def rate(fn, n: int, repeats: int = 5) -> tuple[float, float]:
@@ -41,7 +42,7 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
-    cell = build(None, a.seed)
+    cell = build(default_cell(), a.seed)
     rig = cell.rig
     solids = cell.world.solids()
     lens = rig.camera.lens

@@ -1,4 +1,4 @@
-"""Seeded SOMASS assemblies (issue 5 benchmark; thesis §4.1.4: 517 real runs, 2.3 % failed).
+"""Seeded SOMASS assemblies (thesis §4.1.4: 517 real runs, 2.3 % failed).
 
 Runs the planner's chair (plans/chair.txt) on N seeds of the default cell and
 prints the verified count, simulated and wall time per assembly, and the peak
@@ -34,6 +34,7 @@ from somass.execution import execute, read_target_header, read_vplus, yaw_readin
 from somass.lang.cellnames import default_cell_path, load_cell_names
 from somass.lang.check import load_checked
 from somass.lang.parser import split_lines
+from somass.data import default_cell
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -44,7 +45,7 @@ def run_one(plan: Path, seed: int, disturbance) -> tuple[bool, float, float, str
     header, _ = read_target_header(text)
     if yaw_reading("auto", header is not None) == "vplus":
         prog = read_vplus(prog)
-    c = build(None, seed, disturbance=disturbance, cameras=False)
+    c = build(default_cell(), seed, disturbance=disturbance, cameras=False)
     ex = execute(prog, c.devices, split_lines(text))
     if ex.failure is not None:
         return False, ex.sim_time, ex.wall_time, str(ex.failure)
@@ -91,7 +92,7 @@ def pat_experiment(plan: Path, n: int, disturbance) -> None:
     per: dict[str, list[float]] = {}
     ok = 0
     for seed in range(n):
-        c = build(None, seed, disturbance=disturbance, cameras=False)
+        c = build(default_cell(), seed, disturbance=disturbance, cameras=False)
         ex = execute(prog, c.devices, split_lines(text))
         if ex.failure is not None:
             print(f"  seed {seed}: {ex.failure}")

@@ -34,7 +34,8 @@ class FakeCamera:
 
 
 def ctx(camera=None):
-    return Context(Cell(clock=None, hand=None, gripper=None, camera=camera))
+    return Context(Cell(clock=None, hand=None, gripper=None, cameras={"eye": camera} if camera is not None else {},
+                        primary="eye" if camera is not None else None))
 
 
 def test_take_picture_uses_the_camera():

@@ -20,6 +20,7 @@ from somass.vision.fingertips import find_fingertips
 from somass.vision.marker import find_hand_marker
 from somass.vision.motion import find_moving
 from somass.vision.pipeline import analyse
+from somass.data import default_cell
 
 ROOT = Path(__file__).resolve().parents[2]
 B4 = (260.0, 480.0, 60.0)      # b4.get in the default cell
@@ -38,7 +39,7 @@ def cell_file(tmp_path_factory):
 
 def frames(cell_file, seed):
     c = sim_cell.build(cell_file, seed)
-    arm, grip, cam = c.devices.hand, c.devices.gripper, c.devices.camera
+    arm, grip, cam = c.devices.hand, c.devices.gripper, c.devices.camera_named()
     arm.move_to(Transform.xyz_rz(B4[0], B4[1], B4[2] + 45.0, 0.0))
     arm.wait()
     grip.close()
@@ -92,9 +93,9 @@ def test_the_part_under_the_hand_is_found(scene):
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_the_hand_marker_is_found_in_colour(seed):
     """At the start of a run the camera looks at the hand (the default cell): the green marker is in view."""
-    c = sim_cell.build(None, seed)
-    colour = c.devices.camera.grab(colour=True)
-    lens = c.devices.camera.lens
+    c = sim_cell.build(default_cell(), seed)
+    colour = c.devices.camera_named().grab(colour=True)
+    lens = c.devices.camera_named().lens
     (marker,) = [lens.project(np.array([s.pose.position]))[0] for s in c.world.solids() if s.material == "marker"]
     m = find_hand_marker(colour, "green")
     assert m is not None
