@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from typing import Callable
 
-import numpy as np
 
 from sim.cell import SimCell, build
 from sim.score import score_stack

@@ -17,10 +17,9 @@ from __future__ import annotations
 
 import csv
 import io
-import math
 import time
-from dataclasses import asdict, dataclass, field
-from typing import Any, Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Callable, Iterable
 
 import numpy as np
 

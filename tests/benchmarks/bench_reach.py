@@ -22,6 +22,7 @@ from sim.reach_setup import trial
 from somass.cli import cli
 from somass.context import Context
 from somass.modules.single.reach import reach_run
+from somass.data import default_cell
 
 ROOT = Path(__file__).resolve().parents[2]
 
