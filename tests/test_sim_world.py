@@ -226,7 +226,6 @@ DEFAULT = load(default_cell()).raw
     (lambda t: t + "\n[oops\n", "error:"),
 ])
 def test_bad_cell_files_name_the_field(edit, message, tmp_path):
-    
     text = edit(default_cell().read_text())
     f = tmp_path / "x.toml"
     f.write_text(text)
