@@ -1,4 +1,4 @@
-"""Scoring an assembly against its target (issue 4; thesis §4.1.4).
+"""Scoring an assembly against its target (thesis §4.1.4).
 
 This reads the truth, so it lives in ``sim/`` and no module ever calls it.
 

@@ -1,4 +1,4 @@
-"""One simulated run, as ``somass run`` needs it: the built cell, its recorder, its score (issue 5).
+"""One simulated run, as ``somass run`` needs it: the built cell, its recorder, its score.
 
 ``somass/run/`` (the plan side) never imports ``sim``; the CLI hands it
 :func:`open_session`, which builds the cell for the seed and returns a

@@ -64,7 +64,7 @@ def _fail_output(exc: OSError) -> None:
     click.echo(str(exc), err=True)
     raise SystemExit(EXIT_BAD_INPUT)
 
-# --- language: check, modules (issue 2) -------------------------------------
+# --- language: check, modules -------------------------------------
 
 
 @cli.command("check")
@@ -281,7 +281,7 @@ def data_show_cmd(name: str) -> None:
     click.echo(text, nl=False)
 
 
-# --- planner: solve, plan, show (issue 3) -----------------------------------
+# --- planner: solve, plan, show -----------------------------------
 
 
 def _load_shape_or_exit(name: str):
@@ -417,7 +417,7 @@ def plan_cmd(shape: str, output: str | None, acquire: str, k: int | None, cell_p
                f"{res.plan.finger_gaps} finger gap(s) ({res.explain()})")
 
 
-# --- cell: render (issue 4) --------------------------------------------------
+# --- cell: render --------------------------------------------------
 
 
 @cli.command("render")
@@ -460,7 +460,7 @@ def render_cmd(cell: str | None, seed: int, camera: str, overview: bool, grey: b
     h, w = image.shape[:2]
     click.echo(f"wrote {output} ({w}x{h}, {'overview' if overview else camera}, seed {seed})")
 
-# --- execution: run (issue 5) -----------------------------------------------
+# --- execution: run -----------------------------------------------
 
 
 def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, frames: str | None,
@@ -565,7 +565,7 @@ def run_cmd(plan: str, cell: str | None, seed: int, shape: str | None, as_json: 
         click.echo(json.dumps(rep.to_json(), sort_keys=True))
     raise SystemExit(EXIT_OK if rep.ok else EXIT_FAILED)
 
-# --- vision (issue 6) --------------------------------------------------------
+# --- vision --------------------------------------------------------
 
 
 def _window_option(ctx, param, value):
@@ -628,7 +628,7 @@ def vision_cmd(image: str, window, method: str, threshold: int | None, k: int, c
             click.echo(f"wrote {output}")
 
 
-# --- experiments (issue 7) ---------------------------------------------------
+# --- experiments ---------------------------------------------------
 
 
 @cli.group("experiment")
@@ -650,7 +650,7 @@ def _reach_trials(cell: str, seed: int, max_rotation: float):
         sc, pl = trial(spec, seed * 100003 + i, part, max_rotation=max_rotation)
         return TrialSetup(sc.devices, part, sc.devices.locations[f"{part}.get"], lambda: truth(sc, part),
                           {"distance": pl.distance, "pitch": pl.pitch, "yaw": pl.yaw},
-                          frames=lambda: sc.devices.camera.grabs)
+                          frames=lambda: sc.devices.camera_named().grabs)
     return make
 
 
@@ -814,7 +814,7 @@ def _vision_assembly(va, n_plans, n, seed, cell_path, shapes, as_json, workers, 
         click.echo(va.table(report))
     raise SystemExit(EXIT_OK if report.summary()["verified"] == n else EXIT_FAILED)
 
-# --- trials at scale: trials, trials report (issue 11) -----------------------
+# --- trials at scale: trials, trials report -----------------------
 
 
 def reach_trial(spec: dict, index: int) -> dict:

@@ -1,4 +1,4 @@
-"""``somass render`` (issue 4): a believable start frame, the same bytes for the same seed, clear errors."""
+"""``somass render``: a believable start frame, the same bytes for the same seed, clear errors."""
 import cv2
 import numpy as np
 import pytest

@@ -1,7 +1,7 @@
 """A faster basic lexer for the plan grammar, built from the grammar's own terminal definitions.
 
 Lark's basic lexer spends several microseconds a token in Python; a
-10,000-line plan has some 130,000 tokens (issue 2's benchmark wants
+10,000-line plan has some 130,000 tokens (the parse benchmark wants
 parse + check under 1 s).  This lexer compiles the *same* terminals
 (``lexer_conf.terminals``) into one alternation and scans with
 :meth:`re.Pattern.match` in a tight loop.  Semantics follow lark's basic

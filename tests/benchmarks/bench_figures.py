@@ -1,4 +1,4 @@
-"""Every figure, planned and built: ``somass plan`` then ``somass run`` over seeds (issues 3 and 5).
+"""Every figure, planned and built: ``somass plan`` then ``somass run`` over seeds.
 
 For each figure in plans/shapes/ it runs ``somass plan SHAPE -o F.txt``
 (prints *planned* with the number of finger gaps, or *declined* with the

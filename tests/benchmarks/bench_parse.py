@@ -1,4 +1,4 @@
-"""Benchmark: parse and check a generated 10,000-line plan (issue 2; goal under 1 s).
+"""Benchmark: parse and check a generated 10,000-line plan (goal under 1 s).
 
 Run:  python tests/benchmarks/bench_parse.py [LINES]
 

@@ -1,4 +1,4 @@
-"""Benchmark: `somass plan plans/shapes/chair.shape` as a whole process (issue 3; goal <= 0.3 s).
+"""Benchmark: `somass plan plans/shapes/chair.shape` as a whole process (goal <= 0.3 s).
 
 Runs the command N times as a fresh process (`python -m somass plan …`,
 bypassing any shell shim) and prints the best and median wall time and the

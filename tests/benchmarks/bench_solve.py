@@ -1,4 +1,4 @@
-"""Benchmark: the exact-cover solver on the Soma cube (issue 3; thesis §4.1.2 stage 1).
+"""Benchmark: the exact-cover solver on the Soma cube (thesis §4.1.2 stage 1).
 
 Prints, best of several repeats, in-process:
   * all 240 unique cube solutions (symmetry-broken search; goal <= 25 ms),

@@ -1,4 +1,4 @@
-"""somass check's rules, one table row per rule (docs/architecture.md §4; issue 2)."""
+"""somass check's rules, one table row per rule (docs/architecture.md §4)."""
 import pytest
 
 from somass.lang.cellnames import load_cell_names

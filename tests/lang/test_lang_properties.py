@@ -1,4 +1,4 @@
-"""Property tests: whatever the text, the front end raises nothing but PlanError (issue 2)."""
+"""Property tests: whatever the text, the front end raises nothing but PlanError."""
 from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings

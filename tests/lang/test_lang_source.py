@@ -1,4 +1,4 @@
-"""Input somass check cannot take gets a clear error, never a traceback (issue 2)."""
+"""Input somass check cannot take gets a clear error, never a traceback."""
 import pytest
 
 from somass.lang.cellnames import load_cell_names, names_from_toml

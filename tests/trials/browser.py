@@ -1,7 +1,6 @@
 """Open a file in headless Chromium: its DOM, a screenshot, and every request the page made (tests only).
 
-The reports must be looked at in a real browser (issue: "reports you look at
-in a browser").  Debian's ``chromium`` (``.ci/run`` installs it when it is
+The reports are meant to be looked at, so they are tested in a real browser.  Debian's ``chromium`` (``.ci/run`` installs it when it is
 missing); with no browser the helper raises, so a test fails saying so and
 never passes silently.  Name resolution is mapped to nowhere and the net log
 is kept, so any request the page itself makes (``initiator`` other than the

@@ -1,5 +1,5 @@
 """The HTML reports, opened in headless Chromium: the DOM holds the verdict, the taxonomy and a plot per image,
-the screenshot is not blank, and the page asks the network for nothing (issue: reports you look at in a browser).
+the screenshot is not blank, and the page asks the network for nothing.
 
 No browser is a failure with the reason (``.ci/run`` installs Debian's chromium), never a skip.
 """
