@@ -150,12 +150,11 @@ def test_cube_counts():
     assert cover.counts() == (11520, 240)
 
 
-@pytest.mark.parametrize("path", SHAPES, ids=lambda p: Path(p).stem)
+@pytest.mark.parametrize("path", [p for p in SHAPES if Path(p).stem != "cube"],   # the cube: test_cube_counts
+                         ids=lambda p: Path(p).stem)
 def test_every_figure_unique_against_orbits_of_plain_search(path):
     """Unique count by symmetry breaking == number of orbits of the plain (symmetry-free) search."""
     cover = Cover(load_shape(path))
-    if Path(path).stem == "cube":
-        pytest.skip("covered by test_cube_counts")
     lab = cover.labelled()
     orbits = {min(cover.orbit(s)) for s in lab}
     uniq = cover.unique()
