@@ -35,7 +35,8 @@ def data_group(ctx: click.Context, as_json: bool) -> None:
     for i in listed:
         what = ""
         if i.entry is not None and (i.entry.shape or i.entry.cell):
-            what = f"  (builds {i.entry.shape or '?'} on the {i.entry.cell or 'default'} cell)"
+            built = f"builds {i.entry.shape}" if i.entry.shape else "scored by its somass-target header"
+            what = f"  ({built} on the {i.entry.cell or 'default'} cell)"
         click.echo(f"{i.kind:5} {i.name:{width}}  {i.path}{what}")
 
 
