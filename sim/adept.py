@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim.motion_profile import MotionProfile
 from sim.world import World
 from somass.geometry import Transform
 
@@ -69,7 +70,7 @@ def _pose(x, y, z, yaw, pitch) -> Transform:
                                [-sp, 0.0, cp, z], [0.0, 0.0, 0.0, 1.0]]))
 
 
-class AdeptArm:
+class AdeptArm(MotionProfile):
     """:class:`somass.devices.Arm` on the simulated world."""
 
     MAX_SPEED = 1000.0   #: mm/s
@@ -83,15 +84,7 @@ class AdeptArm:
         self.errors = errors or AdeptErrors.draw(rng)
         self._speed = speed
         home = home or Transform.xyz_rz(0.0, 300.0, 300.0, 0.0)
-        self._b = np.array(decompose(home), dtype=float)   # believed joint-space pose
-        self._from = self._b.copy()
-        self._to = self._b.copy()
-        self._dur = 0.0
-        self._t = 0.0
-        self._rep = np.zeros(3)
-        self._rep_from = np.zeros(3)
-        self._rep_to = np.zeros(3)
-        self._check_z = math.inf
+        self._init_profile(np.array(decompose(home), dtype=float))   # believed joint-space pose
         world.add_actor(self)
         self._apply()
 
@@ -106,37 +99,25 @@ class AdeptArm:
 
     def move_to(self, location: Transform) -> None:
         x, y, z, yaw, pitch = decompose(location)
-        cur = self._b
+        cur = self._pos
         # Joint 4 takes the short way round; the fingers are symmetric, a held part is not,
         # but the final pose is the same either way.
         yaw = cur[3] + ((yaw - cur[3] + 180.0) % 360.0 - 180.0)
         self._start(np.array([x, y, z, yaw, pitch]))
 
     def move(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0) -> None:
-        self._start(self._b + np.array([dx, dy, dz, 0.0, 0.0]))
+        self._start(self._pos + np.array([dx, dy, dz, 0.0, 0.0]))
 
     def rotate(self, angle: float) -> None:
-        self._start(self._b + np.array([0.0, 0.0, 0.0, angle, 0.0]))
+        self._start(self._pos + np.array([0.0, 0.0, 0.0, angle, 0.0]))
 
     def pitch(self, angle: float) -> None:
-        t = self._b.copy()
+        t = self._pos.copy()
         t[4] = angle
         self._start(t)
 
-    def stop(self) -> None:
-        self._from = self._to = self._b.copy()
-        self._dur = self._t = 0.0
-
-    @property
-    def moving(self) -> bool:
-        return self._t < self._dur
-
-    def wait(self) -> None:
-        while self.moving:
-            self.world.advance(max(self._dur - self._t, self.world.physics.step))
-
     def here(self) -> Transform:
-        x, y, z, yaw, pitch = self._b
+        x, y, z, yaw, pitch = self._pos
         return _pose(x, y, z, yaw, pitch)
 
     # --- motion -------------------------------------------------------------
@@ -145,55 +126,27 @@ class AdeptArm:
             raise ValueError(f"adept: z = {target[2]:.1f} mm is below the table")
         if abs(target[4]) > 91.0:
             raise ValueError(f"adept: wrist pitch {target[4]:.1f} deg is beyond +-90")
-        d = target - self._b
+        d = target - self._pos
         lin = float(np.linalg.norm(d[:3]))
         ang_speed = max(30.0, 0.9 * self._speed)
         dur = max(lin / self._speed, abs(d[3]) / ang_speed, abs(d[4]) / ang_speed)
         self._check_z = math.inf
-        self._from, self._to = self._b.copy(), target.astype(float)
+        self._from, self._to = self._pos.copy(), target.astype(float)
         self._dur, self._t = dur, 0.0
         # What the world may expect of the pushers' speed (for its coarse steps).
         self.world.speed_hint = (lin + math.radians(abs(d[3]) + abs(d[4])) * 150.0) / dur if dur > 0 else 0.0
-        self._rep_from = self._rep
-        self._rep_to = self.rng.normal(0.0, self.errors.repeat_sd, size=3)
+        self._off_from = self._off
+        self._off_to = self.rng.normal(0.0, self.errors.repeat_sd, size=3)
         if dur == 0.0:
-            self._b = self._to.copy()
-            self._rep = self._rep_to
-            self._apply()
-
-    def step(self, dt: float) -> None:
-        if self._t >= self._dur:
-            self.world.speed_hint = 0.0
-        if self._t < self._dur:
-            self._t = min(self._dur, self._t + dt)
-            f = self._t / self._dur
-            self._b = self._from + f * (self._to - self._from)
-            self._rep = self._rep_from + f * (self._rep_to - self._rep_from)
-            self._apply()
-            if self._to[2] < self._from[2] and self._b[2] < self.BLOCK_CHECK_BELOW and self._b[2] <= self._check_z:
-                self._force_limit()
-
-    def _force_limit(self) -> None:
-        """The z axis is force limited: a descending hand stops where the world stops it.
-
-        The encoders then read where it stopped, so ``here()`` tells the
-        truth about the height reached (the thesis's ``drop`` put-downs).
-        The clearance is measured again only once the hand has come down
-        most of the way to what it measured (nothing else moves up to meet it).
-        """
-        c = self.world.vertical_clearance()
-        self._check_z = self._b[2] - max(0.0, 0.7 * c - 0.2) if math.isfinite(c) else -math.inf
-        if c < 0.0:
-            self._b[2] -= c
-            self._from = self._to = self._b.copy()
-            self._dur = self._t = 0.0
+            self._pos = self._to.copy()
+            self._off = self._off_to
             self._apply()
 
     def _apply(self) -> None:
         """Where the hand really is: belief plus accuracy plus repeatability error."""
-        x, y, z, yaw, pitch = self._b
+        x, y, z, yaw, pitch = self._pos
         p = np.array([x, y, z])
-        e = self.errors.accuracy(p) + self._rep
+        e = self.errors.accuracy(p) + self._off
         dyaw = self.errors.yaw_amp * math.sin(0.004 * x + 0.003 * y + 1.0)
         self.world.hand_pose = _pose(x + e[0], y + e[1], z + e[2], yaw + dyaw, pitch)
 

@@ -38,7 +38,7 @@ from the nominal model by what is drawn per seed (``sim.seeds.stream(seed,
 * **compliance**: a held part of mass M sags the hand 0.5 mm per 100 g and
   pushes it 1 mm per 100 g outwards from the column (§5.6).
 
-The z axis is force limited as the Adept's is (``sim.adept``): a descent stops
+The z axis is force limited as the Adept's is (``sim.motion_profile``): a descent stops
 where the held part or a fingertip meets something, and the belief is then
 where it stopped.
 """
@@ -49,6 +49,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from sim.motion_profile import MotionProfile
 from sim.world import World
 from somass.geometry import Transform
 
@@ -144,7 +145,7 @@ def planar(base, upper: float, fore: float, m1: float, m2: float) -> np.ndarray:
                      base[1] + upper * math.sin(a1) + fore * math.sin(a12)])
 
 
-class RTXArm:
+class RTXArm(MotionProfile):
     """The RTX manipulating: :class:`somass.devices.MotorArm` (and :class:`~somass.devices.Arm` by its kinematics)."""
 
     MIN_Z = -20.0
@@ -160,16 +161,9 @@ class RTXArm:
         self._rng = motion_rng
         self._speed = float(speed)
         hx, hy, hz = home.position
-        self._m = np.array(self._ik(hx, hy, hz, home.yaw, elbow_sign=1.0), dtype=float)   # m1, m2, m3, wrist
-        self._from = self._m.copy()
-        self._to = self._m.copy()
-        self._dur = self._t = 0.0
+        self._init_profile(np.array(self._ik(hx, hy, hz, home.yaw, elbow_sign=1.0), dtype=float))   # m1, m2, m3, wrist
         self._dir = np.zeros(3)
-        self._off = np.zeros(3)
-        self._off_from = np.zeros(3)
-        self._off_to = np.zeros(3)
         self._big = np.zeros(3)
-        self._check_z = math.inf
         self.moves = 0           #: motions started (the experiments count them)
         world.add_actor(self)
         self._apply()
@@ -177,27 +171,15 @@ class RTXArm:
     # --- the motor interface (MotorArm) -------------------------------------
     def move_motors(self, dm1: float = 0.0, dm2: float = 0.0, dm3: float = 0.0) -> None:
         """Start a relative motion of the shoulder, elbow (degrees) and zed (mm)."""
-        self._start(self._m + np.array([dm1, dm2, dm3, 0.0], dtype=float))
+        self._start(self._pos + np.array([dm1, dm2, dm3, 0.0], dtype=float))
 
     def motors(self) -> tuple[float, float, float, float]:
         """The commanded (m1, m2, m3, wrist): what the encoders read."""
-        return tuple(float(v) for v in self._m)
+        return tuple(float(v) for v in self._pos)
 
     def rotate(self, angle: float) -> None:
         """Start a relative rotation of the wrist (degrees)."""
-        self._start(self._m + np.array([0.0, 0.0, 0.0, float(angle)]))
-
-    @property
-    def moving(self) -> bool:
-        return self._t < self._dur
-
-    def wait(self) -> None:
-        while self.moving:
-            self.world.advance(max(self._dur - self._t, self.world.physics.step))
-
-    def stop(self) -> None:
-        self._from = self._to = self._m.copy()
-        self._dur = self._t = 0.0
+        self._start(self._pos + np.array([0.0, 0.0, 0.0, float(angle)]))
 
     # --- the controller's Cartesian moves, by its nominal kinematics (Arm) ---
     @property
@@ -226,7 +208,7 @@ class RTXArm:
 
     def here(self) -> Transform:
         g = self.geometry
-        m1, m2, m3, w = self._m
+        m1, m2, m3, w = self._pos
         x, y = planar(g.base, g.upper, g.fore, m1, m2)
         return Transform.xyz_rz(float(x), float(y), float(m3), float(m1 + m2 + w))
 
@@ -238,13 +220,13 @@ class RTXArm:
         if not -1.0 <= c2 <= 1.0:
             raise ValueError(f"rtx: ({x:.0f}, {y:.0f}) is out of the arm's reach "
                              f"({math.sqrt(r2):.0f} mm from the column, at most {g.upper + g.fore:.0f})")
-        sign = elbow_sign if elbow_sign is not None else (1.0 if self._m[1] >= 0 else -1.0)
+        sign = elbow_sign if elbow_sign is not None else (1.0 if self._pos[1] >= 0 else -1.0)
         m2 = sign * math.degrees(math.acos(c2))
         a2 = math.radians(m2)
         m1 = math.degrees(math.atan2(py, px) - math.atan2(g.fore * math.sin(a2), g.upper + g.fore * math.cos(a2)))
         w = yaw - m1 - m2
         if elbow_sign is None:     # the wrist takes the short way round
-            cur = self._m[3]
+            cur = self._pos[3]
             w = cur + ((w - cur + 180.0) % 360.0 - 180.0)
         return m1, m2, z, w
 
@@ -255,13 +237,13 @@ class RTXArm:
             raise ValueError(f"rtx: zed {target[2]:.1f} mm is beyond its travel {g.zed[0]:g}..{g.zed[1]:g}")
         if not g.elbow[0] <= abs(target[1]) <= g.elbow[1]:
             raise ValueError(f"rtx: elbow {target[1]:.1f} deg is beyond its range ±{g.elbow[0]:g}..{g.elbow[1]:g}")
-        d = target - self._m
+        d = target - self._pos
         dur = max(abs(d[0]) / r.rate, abs(d[1]) / r.rate, abs(d[2]) / self._speed, abs(d[3]) / r.wrist_rate)
         for i in range(3):
             if abs(d[i]) > 1e-9:
                 self._dir[i] = math.copysign(1.0, d[i])
         self._check_z = math.inf
-        self._from, self._to = self._m.copy(), target.astype(float)
+        self._from, self._to = self._pos.copy(), target.astype(float)
         self._dur, self._t = dur, 0.0
         self.moves += 1
         reach = 0.5 * (self.geometry.upper + self.geometry.fore)
@@ -275,30 +257,8 @@ class RTXArm:
         self._off_from = self._off
         self._off_to = self._rng.normal(0.0, e.repeat_sd, 3) + self._big
         if dur == 0.0:
-            self._m = self._to.copy()
+            self._pos = self._to.copy()
             self._off = self._off_to
-            self._apply()
-
-    def step(self, dt: float) -> None:
-        if self._t >= self._dur:
-            self.world.speed_hint = 0.0
-        if self._t < self._dur:
-            self._t = min(self._dur, self._t + dt)
-            f = self._t / self._dur
-            self._m = self._from + f * (self._to - self._from)
-            self._off = self._off_from + f * (self._off_to - self._off_from)
-            self._apply()
-            if self._to[2] < self._from[2] and self._m[2] < self.BLOCK_CHECK_BELOW and self._m[2] <= self._check_z:
-                self._force_limit()
-
-    def _force_limit(self) -> None:
-        """A descending hand stops where the world stops it (as ``sim.adept.AdeptArm._force_limit``)."""
-        c = self.world.vertical_clearance()
-        self._check_z = self._m[2] - max(0.0, 0.7 * c - 0.2) if math.isfinite(c) else -math.inf
-        if c < 0.0:
-            self._m[2] -= c
-            self._from = self._to = self._m.copy()
-            self._dur = self._t = 0.0
             self._apply()
 
     # --- the truth ---------------------------------------------------------
@@ -330,7 +290,7 @@ class RTXArm:
         return np.array([*(h * grams / 100.0 * radial), -v * grams / 100.0])
 
     def _apply(self) -> None:
-        t = self.true_pose(self._m)
+        t = self.true_pose(self._pos)
         p = np.asarray(t.position) + self._off
         p = p + self._sag(p)
         self.world.hand_pose = Transform.xyz_rz(float(p[0]), float(p[1]), float(p[2]), t.yaw)

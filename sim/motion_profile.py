@@ -1,0 +1,89 @@
+"""A simulated arm's motion in progress: interpolation and the force-limited descent (thesis §4.3, §5.6).
+
+Both arms (:mod:`sim.adept`, :mod:`sim.rtx_arm`) move the same way: a
+command starts a straight-line motion in the arm's own coordinates and
+returns (V+ forward processing, docs/architecture.md §5); the world then
+advances the motion as an actor, moving the believed pose and the motion's
+error offset together from where they were to where they are going.  The z
+axis is force limited: a descent stops where the held part or a fingertip
+meets something, and the belief is then where it stopped.
+
+This is a mixin of both arms: the state it keeps is declared below and made
+by :meth:`MotionProfile._init_profile`.  The arm supplies ``world``,
+``BLOCK_CHECK_BELOW`` (the height below which a descent is watched, mm, with
+z the pose's third coordinate) and ``_apply()`` (put the hand where the
+believed pose and offset say it is); it starts motions itself, setting
+``_from``, ``_to``, ``_dur``, ``_t``, ``_off_from``, ``_off_to`` and
+``_check_z``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class MotionProfile:
+    """The motion of an arm between two poses, advanced by :meth:`step`."""
+
+    _pos: np.ndarray        #: the believed pose in the arm's own coordinates (what its encoders read)
+    _from: np.ndarray       #: where the motion in progress started
+    _to: np.ndarray         #: where it ends
+    _dur: float             #: its duration (s)
+    _t: float               #: how far into it the arm is (s)
+    _off: np.ndarray        #: the truth's offset from the belief now (mm)
+    _off_from: np.ndarray   #: the offset the motion started with
+    _off_to: np.ndarray     #: the offset it ends with
+    _check_z: float         #: the height at which the clearance below is measured again (mm)
+
+    def _init_profile(self, pos: np.ndarray) -> None:
+        """Rest at *pos* with no offset."""
+        self._pos = pos
+        self._from = pos.copy()
+        self._to = pos.copy()
+        self._dur = 0.0
+        self._t = 0.0
+        self._off = np.zeros(3)
+        self._off_from = np.zeros(3)
+        self._off_to = np.zeros(3)
+        self._check_z = math.inf
+
+    @property
+    def moving(self) -> bool:
+        return self._t < self._dur
+
+    def wait(self) -> None:
+        while self.moving:
+            self.world.advance(max(self._dur - self._t, self.world.physics.step))
+
+    def stop(self) -> None:
+        self._from = self._to = self._pos.copy()
+        self._dur = self._t = 0.0
+
+    def step(self, dt: float) -> None:
+        if self._t >= self._dur:
+            self.world.speed_hint = 0.0
+        if self._t < self._dur:
+            self._t = min(self._dur, self._t + dt)
+            f = self._t / self._dur
+            self._pos = self._from + f * (self._to - self._from)
+            self._off = self._off_from + f * (self._off_to - self._off_from)
+            self._apply()
+            if self._to[2] < self._from[2] and self._pos[2] < self.BLOCK_CHECK_BELOW and self._pos[2] <= self._check_z:
+                self._force_limit()
+
+    def _force_limit(self) -> None:
+        """The z axis is force limited: a descending hand stops where the world stops it.
+
+        The encoders then read where it stopped, so ``here()`` tells the
+        truth about the height reached (the thesis's ``drop`` put-downs).
+        The clearance is measured again only once the hand has come down
+        most of the way to what it measured (nothing else moves up to meet it).
+        """
+        c = self.world.vertical_clearance()
+        self._check_z = self._pos[2] - max(0.0, 0.7 * c - 0.2) if math.isfinite(c) else -math.inf
+        if c < 0.0:
+            self._pos[2] -= c
+            self._from = self._to = self._pos.copy()
+            self._dur = self._t = 0.0
+            self._apply()
