@@ -22,6 +22,13 @@ import math
 
 import numpy as np
 
+#: The share of the last measured clearance the hand may descend before the clearance is measured
+#: again: the world is asked only every so often on a descent, never late (nothing moves up to meet
+#: the hand, so the clearance can only shrink by the hand's own travel).
+RECHECK_SHARE = 0.7
+#: mm subtracted from that travel, so a hand about to touch is checked at every step.
+RECHECK_MARGIN = 0.2
+
 
 class MotionProfile:
     """The motion of an arm between two poses, advanced by :meth:`step`."""
@@ -81,7 +88,7 @@ class MotionProfile:
         most of the way to what it measured (nothing else moves up to meet it).
         """
         c = self.world.vertical_clearance()
-        self._check_z = self._pos[2] - max(0.0, 0.7 * c - 0.2) if math.isfinite(c) else -math.inf
+        self._check_z = self._pos[2] - max(0.0, RECHECK_SHARE * c - RECHECK_MARGIN) if math.isfinite(c) else -math.inf
         if c < 0.0:
             self._pos[2] -= c
             self._from = self._to = self._pos.copy()
