@@ -1,6 +1,6 @@
 """One trial of chapter 5's stacking test, with the truth it is scored by (thesis §5.5, §5.6).
 
-The composition root (``somass/cli/``) builds a trial here and hands the
+The composition root (``somass/cli.py``) builds a trial here and hands the
 experiment (``somass.experiments.stereo_stack``) only devices and callbacks:
 where the hand and the block truly were each time the fingers closed on a
 block, whether the stack verifies (``sim.score.score_stack``), and the blind

@@ -1,9 +1,8 @@
 """The layers hold: import-linter's contracts in pyproject.toml pass, and each of them can fail.
 
-The contracts (docs/architecture.md §2) are the seam itself — only the CLI
-package ``somass.cli`` (``somass/cli/`` and its modules) imports ``sim``;
-``sim`` sees nothing of ``somass`` but the geometry, the device protocols and
-the nominal cell loader, which are leaves —
+The contracts (docs/architecture.md §2) are the seam itself — only
+``somass.cli`` imports ``sim``; ``sim`` sees nothing of ``somass`` but the
+geometry, the device protocols and the nominal cell loader, which are leaves —
 and the two library rules: ``somass.vision`` is an image library (no behavioural
 module, no registry) and the planner imports no behavioural module.
 
@@ -81,8 +80,7 @@ def test_every_source_file_is_in_the_graph():
 #: A synthetic project with every module the contracts name, importing as the real one may.
 CLEAN = {
     "somass/__init__.py": "",
-    "somass/cli/__init__.py": "import somass.cli.run\n",
-    "somass/cli/run.py": "import sim.world\nimport somass.modules\n",  # any module of the CLI package may import sim
+    "somass/cli.py": "import sim.world\nimport somass.modules\n",
     "somass/geometry.py": "",
     "somass/devices.py": "import somass.geometry\n",
     "somass/boundedread.py": "",
@@ -103,7 +101,6 @@ CLEAN = {
 PLANTED = [
     (0, "somass/run.py", "import sim.world\n"),                  # only the CLI imports sim
     (0, "somass/vision/render.py", "from sim import world\n"),
-    (0, "somass/clinic.py", "import sim.world\n"),                # a sibling whose name starts like the CLI's
     (1, "sim/score.py", "import somass.lang\n"),                 # sim imports only the seam's modules
     (1, "sim/rig.py", "from somass.modules import reach\n"),
     (2, "somass/geometry.py", "import somass.interpreter\n"),    # the seam's modules are leaves

@@ -10,7 +10,7 @@ an approach point with the required accuracy of 2 mm" (§4.7).
 
 This file is the experiment's logic: run ``reach`` on a series of trials,
 score each against the truth, and summarise.  It never builds a cell: the
-caller (the composition root, ``somass/cli/``) passes a factory that does,
+caller (the composition root, ``somass/cli.py``) passes a factory that does,
 with the camera drawn from §4.7's ranges, and a scoring callback that reads
 the truth.  So the modules under test still see only devices.
 """

@@ -6,7 +6,7 @@ The orientation accuracy was within 5 degrees ... The number of iterations
 of the hand movement to reach a specified goal was 3-4 moves" (§5.5).
 
 This file is the experiment's logic: each trial runs ``stack-blocks``'s
-sequence on a cell the caller (the composition root, ``somass/cli/``)
+sequence on a cell the caller (the composition root, ``somass/cli.py``)
 builds, and reads the truth only through the callbacks the caller hands it
 (where the hand and the block were when the fingers closed; whether the stack
 verifies), so the modules under test still see only devices.  ``--blind``

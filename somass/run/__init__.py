@@ -7,7 +7,7 @@
 * :func:`run_prepared` and :func:`run_trial` (``pipeline.py``) put them together;
 * ``text.py`` and ``progress.py`` make the lines ``somass run`` prints.
 
-None of it prints or imports the simulator; ``somass/cli/`` supplies the
+None of it prints or imports the simulator; ``somass/cli.py`` supplies the
 session opener and prints.
 """
 from somass.run.errors import RunError

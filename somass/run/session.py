@@ -1,6 +1,6 @@
 """What the run pipeline needs from the composition root: a session on a cell, opened per seed (docs/architecture.md §2).
 
-``somass/run/`` never imports the simulator.  ``somass/cli/`` hands it an
+``somass/run/`` never imports the simulator.  ``somass/cli.py`` hands it an
 :class:`OpenSession` callable (``somass.cli.open_session``) that builds the
 cell for a seed and returns a :class:`Session`: the devices for the modules,
 and, for the user and never for a module, the score against the target, the

@@ -8,6 +8,6 @@ on Dask (``engine``), the summary with its Wilson interval and failure
 taxonomy (``summary``), the progress bar (``progress``) and the HTML reports
 (``report_html``, ``run_report``).
 
-It never imports ``sim``: the composition root (``somass/cli/``) hands the
+It never imports ``sim``: the composition root (``somass/cli.py``) hands the
 engine a picklable trial function that builds the cell.
 """

@@ -4,7 +4,7 @@ Every engine takes the same two things: the series (a JSON-able dict, see
 :meth:`somass.trials.spec.TrialSpec.as_dict`) and a *trial function*
 ``trial(spec_dict, seed) -> dict`` that runs one trial and returns the run's
 JSON summary.  The function comes from the composition root
-(``somass/cli/``), which alone may build a simulated cell; it is a
+(``somass/cli.py``), which alone may build a simulated cell; it is a
 module-level function, so a process pool or a Dask worker gets it by
 reference.  Workers only compute: results come back to the parent, which
 alone writes the database (:class:`somass.trials.db.ResultsDB`), through

@@ -7,7 +7,7 @@ at each plan line what the cameras saw — the overview of the cell and the
 module's own cameras — with the sim time, the line and the module written
 on the picture.
 
-The pictures come from the composition root (``somass/cli/``) as a
+The pictures come from the composition root (``somass/cli.py``) as a
 callback returning BGR arrays, taken by observers that do not disturb the run
 (:mod:`sim.keyframes`); this module only encodes and lays them out.
 """
