@@ -655,6 +655,30 @@ def _reach_trials(cell: str, seed: int, max_rotation: float):
     return make
 
 
+def _emit_experiment(kind, report, output: str | None, as_json: bool) -> None:
+    """Write an experiment's table to *output* (CSV) and print it: rows and a summary as JSON, or a text table.
+
+    *kind* is the experiment's module (``csv_text``, ``rows``, ``table``), so
+    every experiment reports the same way.
+    """
+    import json
+
+    from somass.atomic import OutputError, write_text
+
+    if output is not None:
+        try:
+            write_text(output, kind.csv_text(report))
+        except OutputError as exc:
+            click.echo(str(exc), err=True)
+            raise SystemExit(EXIT_FAILED)
+    if as_json:
+        for row in kind.rows(report):
+            click.echo(json.dumps(row))
+        click.echo(json.dumps(report.summary()))
+    else:
+        click.echo(kind.table(report))
+
+
 @experiment_group.command("reach-accuracy")
 @click.option("-n", "n", type=click.IntRange(min=1), default=14, show_default=True,
               help="Number of trials (the thesis made 14: 7 parts on 14 places).")
@@ -672,10 +696,9 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
                        output: str | None, workers: int | None = None, db: str | None = None) -> None:
     """The accuracy test of reach (thesis §4.7, figure 4-14): camera 540-600 mm away, pitch 25-35°, yaw -10…20°,
     parts ±30 mm from nominal; the table and the mean and sd of the errors beside the thesis's."""
-    import json
 
     from sim.cellfile import CellError
-    from somass.atomic import OutputError, check_parent, write_text
+    from somass.atomic import OutputError, check_parent
     from somass.experiments import reach_accuracy as ra
 
     if output is not None:
@@ -699,18 +722,7 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
         report = ra.run(n, make, seed=seed, max_rotation=max_rotation, progress=progress)
     else:
         report = _reach_on_engine(n, cell_path, seed, max_rotation, workers, db)
-    if output is not None:
-        try:
-            write_text(output, ra.csv_text(report))
-        except OutputError as exc:
-            click.echo(str(exc), err=True)
-            raise SystemExit(EXIT_FAILED)
-    if as_json:
-        for row in ra.rows(report):
-            click.echo(json.dumps(row))
-        click.echo(json.dumps(report.summary()))
-    else:
-        click.echo(ra.table(report))
+    _emit_experiment(ra, report, output, as_json)
     raise SystemExit(EXIT_OK if not report.summary()["failures"] else EXIT_FAILED)
 
 
@@ -742,9 +754,8 @@ def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: float | No
                      output: str | None) -> None:
     """The stacking test of chapter 5 (thesis §5.5): grasp error and yaw from the truth at each grasp, moves per
     pick, stacks verified, the vision rate; with --blind, the RTX's kinematics alone beside it (§5.6)."""
-    import json
 
-    from somass.atomic import OutputError, check_parent, write_text
+    from somass.atomic import OutputError, check_parent
     from somass.experiments import stereo_stack as ss
 
     if output is not None:
@@ -759,18 +770,7 @@ def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: float | No
             yield from bar
 
     report = ss.run(n, make, seed=seed, blind=blind, progress=progress)
-    if output is not None:
-        try:
-            write_text(output, ss.csv_text(report))
-        except OutputError as exc:
-            click.echo(str(exc), err=True)
-            raise SystemExit(EXIT_FAILED)
-    if as_json:
-        for row in ss.rows(report):
-            click.echo(json.dumps(row))
-        click.echo(json.dumps(report.summary()))
-    else:
-        click.echo(ss.table(report))
+    _emit_experiment(ss, report, output, as_json)
     raise SystemExit(EXIT_OK if report.summary()["verified"] == n else EXIT_FAILED)
 
 
