@@ -38,8 +38,9 @@ DISTURBANCE = (30.0, 15.0)
 #: The first seed of the series by default: the seeds no module was tuned on (diagnosis used 0-999).
 FIRST_SEED = 1000
 
-#: Runs one plan: (plan path, shape path, seeds) -> {seed: the run's JSON summary}.
-RunSeries = Callable[[str, str, Sequence[int]], Mapping[int, dict]]
+#: Runs one plan: (plan path, shape path, seeds, on_result) calls on_result(seed, the run's JSON summary)
+#: for each seed as its run finishes (in any order).
+RunSeries = Callable[[str, str, Sequence[int], Callable[[int, dict], None]], None]
 
 
 @dataclass(frozen=True)
@@ -112,7 +113,8 @@ def run(plans: Mapping[str, tuple[str, str]], n: int, first_seed: int, run_serie
     """Run *n* trials over *plans* (figure -> (plan path, shape path), in the order to use them).
 
     *done* holds trials already stored (by index), which are not run again;
-    *on_trial* is called with each new trial as its figure's series finishes.
+    *on_trial* is called with each new trial as soon as it finishes (so a stored
+    series resumes from the last finished assembly, not the last finished figure).
     """
     figures = tuple(plans)
     if not figures:
@@ -126,12 +128,18 @@ def run(plans: Mapping[str, tuple[str, str]], n: int, first_seed: int, run_serie
         if not todo[fig]:
             continue
         plan, shape = plans[fig]
-        results = run_series(plan, shape, [s for _, s in todo[fig]])
-        for i, seed in todo[fig]:
-            t = trial_from_result(i, fig, seed, results[seed])
-            trials[i] = t
+        index = {seed: i for i, seed in todo[fig]}
+
+        def finished(seed: int, result: dict, fig: str = fig, index: dict[int, int] = index) -> None:
+            t = trial_from_result(index[seed], fig, seed, result)
+            trials[t.index] = t
             if on_trial is not None:
                 on_trial(t)
+
+        run_series(plan, shape, [s for _, s in todo[fig]], finished)
+        missing = [seed for seed in index if index[seed] not in trials]
+        if missing:
+            raise ValueError(f"{fig}: no result for seeds {missing}")
     return Report(tuple(trials[i] for i in range(n)), figures)
 
 
@@ -194,16 +202,14 @@ def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], 
                 store = ResultsDB(db)
             except DatabaseError as exc:
                 raise CommandError(str(exc), 2) from None
-            params = {"figures": list(plans), "seed": first_seed, "cell_hash": content_hash(cell_path),
+            params = {"figures": list(plans), "seed": first_seed, "cell_hash": content_hash(Path(cell_path)),
                       "disturbance": list(DISTURBANCE)}
             key = store.add_experiment("vision-assembly", params, project_version())
             done = {i: Trial(**d) for i, d in store.experiment_trials(key).items() if i < n}
 
-        def run_series(plan: str, shape: str, seeds: Sequence[int]) -> Mapping[int, dict]:
+        def run_series(plan: str, shape: str, seeds: Sequence[int], on_result: Callable[[int, dict], None]) -> None:
             spec = {"plan": plan, "cell": cell_path, "shape": shape, "disturbance": list(DISTURBANCE)}
-            out: dict[int, dict] = {}
-            engine.run(spec, list(seeds), trial, lambda s, r: out.__setitem__(s, r), workers=workers)
-            return out
+            engine.run(spec, list(seeds), trial, on_result, workers=workers)
 
         def on_trial(t: Trial) -> None:
             if store is not None:
