@@ -35,6 +35,7 @@ import cv2
 import numpy as np
 
 from sim.camera import NEAR, PinholeCamera
+from sim.plate import Plate, draw as draw_plates
 
 #: Albedo of each material, BGR 0–255 (what a face squarely facing the lamp at
 #: the reference distance reflects).  Wood is a pale natural hardwood; the
@@ -196,6 +197,7 @@ class Renderer:
         self.gain: float | None = None
         self.frames = 0
         self.faces_drawn = 0   #: faces filled in the last frame (a diagnostic)
+        self._plates: list[Plate] = []
 
     # --- caches -------------------------------------------------------------
     def _tone(self, owner: str) -> float:
@@ -319,7 +321,8 @@ class Renderer:
         ch = 3 if colour else 1
         x0, y0, ww, hh = self._clip(window)
         cam = camera if window is None else camera.window(x0, y0, ww, hh)
-        solids = [s for s in solids if s.material in ALBEDO]
+        self._plates = [s for s in solids if isinstance(s, Plate)]     # flat cards, drawn by sim.plate after the boxes
+        solids = [s for s in solids if s.material in ALBEDO and not isinstance(s, Plate)]
         settle = self.gain is None or dt is None
         step = self._step(1.0 if self.gain is None else self.gain)
         img = self._frame(camera, cam, solids, x0, y0, ww, hh, ch, step)
@@ -358,6 +361,8 @@ class Renderer:
         mask = self._mask[:hh, :ww]
         mask[:] = 0
         box = self._draw(cam, solids, img, mask, ch, step * self.GAIN_STEP, x0, y0)
+        if self._plates:
+            draw_plates(cam, self._plates, solids, img, mask, ALBEDO, self.lamp, step * self.GAIN_STEP, self._vig, x0, y0)
         if box is not None:          # grain where wood was drawn, inside the wood's bounding box only
             bx0, by0, bx1, by1 = box
             win = (slice(by0, by1), slice(bx0, bx1))
