@@ -32,7 +32,7 @@ touch anything it is taken ``Physics.coarse`` at a time.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Callable, Protocol
 
 from sim.config import EdgeGeometry, HandGeometry, Physics, RegraspTable
 from sim.contact import Bodies, levels_mask
@@ -65,6 +65,8 @@ class World(Pushers, Jaw, Settling, Bodies):
         self.events: list[Event] = []
         self._cube_solids = CubeSolids()
         self.actors: list[Actor] = []
+        #: what else a camera sees, each a callable giving drawables (sim.triangles' cards, §5.3.1)
+        self.fixtures: list[Callable[[], list]] = []
         self._t = 0.0      # physics time reached
         self._req = 0.0    # time asked for
         self._was_moving = False
@@ -151,4 +153,6 @@ class World(Pushers, Jaw, Settling, Bodies):
             r = self.regrasp
             out.append(Solid(Transform.xyz_rz(r.x, r.y, r.height / 2), (r.size[0], r.size[1], r.height),
                              "regrasp", "regrasp"))
+        for f in self.fixtures:
+            out.extend(f())
         return out
