@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
+from sim.active_start import StereoStart
 from sim.render import Lamp, Sensor
 from sim.rtx import RTXRanges
 from sim.stereo import StereoGeometry
@@ -64,6 +65,7 @@ class StereoSpec:
     target: tuple[float, float, float] = (0.0, 300.0, 0.0)   # the fixation point it starts on
     heading: float = 0.0
     pitch: float = 30.0
+    start: StereoStart = field(default_factory=StereoStart)   # [stereo.start]: a start drawn per seed (chapter 6)
 
 
 @dataclass(frozen=True)
@@ -118,7 +120,10 @@ BOUNDS: Mapping[str, Mapping[str, Any]] = {
     "overview": {"eye": _PLACE, "target": _PLACE, "focal": _FOCAL, "size": _SIZE},
     "stereo": {"baseline": Bound(1.0, 5000.0), "verge": Bound(10.0, 1e5), "accuracy": Bound(0.0, 50.0),
                "speed": _SPEED, "rate": _RATE, "focal": _FOCAL, "size": _SIZE, "period": _PERIOD,
-               "target": _PLACE, "heading": _HEADING, "pitch": _PITCH},
+               "target": _PLACE, "heading": _HEADING, "pitch": _PITCH,
+               "start": {"distance": Bound(50.0, 1e4, pair=True), "pitch": Bound(-80.0, 85.0, pair=True),
+                         "heading": Bound(-360.0, 360.0, pair=True), "occluded": Bound(0.0, 1.0),
+                         "jitter": Bound(0.0, 90.0), "aim": Bound(0.0, 1000.0)}},
     "fixed": {"eye": _PLACE, "spread": Bound(0.0, 1000.0), "target": _PLACE, "focal": Bound(10.0, 1e5, pair=True),
               "size": _SIZE, "period": _PERIOD},
 }
