@@ -39,6 +39,7 @@ from sim.rtx import RTXErrors, RTXHead
 from sim.seeds import stream
 from sim.solid import Solid
 from sim.stereo import StereoHead
+from sim.stereo_head import adept_head
 from somass.cellfile import DeviceDecl, devices_of, document_from_mapping
 from somass.geometry import Transform
 
@@ -181,8 +182,11 @@ def attach(world, spec: Any, seed: int) -> Rig:
         else:
             st = optics.stereo
             g = st.geometry
-            head = StereoHead(world, Aim.towards(_eye(st.target, g.verge, st.heading, st.pitch), st.target), g,
-                              stream(seed, "stereo"))
+            if h.robot == "adept":      # chapter 6: the Adept's 5 DOF carry the head (sim.stereo_head)
+                head = adept_head(world, st, seed)
+            else:
+                head = StereoHead(world, Aim.towards(_eye(st.target, g.verge, st.heading, st.pitch), st.target), g,
+                                  stream(seed, "stereo"))
             world.add_actor(head)
             for cam, side in zip(h.cameras, ("left", "right")):
                 cameras[cam] = FrameGrabber(world, _eye_lens(head, side, st.focal, st.size), renderer(side, st.size),
