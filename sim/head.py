@@ -3,7 +3,7 @@
 A head is a *world actor*: a command starts a motion and returns at once (V+
 forward processing); the world calls :meth:`Head.step` every physics step and
 the head moves toward where its robot will really end up.  ``wait()`` lets
-simulated time pass until it gets there.
+simulated time pass until it gets there; ``stop()`` interrupts it.
 
 Two states are kept apart, as on the real cell:
 
@@ -94,6 +94,7 @@ class Head:
         self._world = world
         self._start = start
         self._belief = start
+        self._bfrom = start
         self._truth = start
         self._from = start
         self._to = start
@@ -140,6 +141,21 @@ class Head:
     def moving(self) -> bool:
         return self._elapsed < self._duration
 
+    def stop(self) -> None:
+        """Stop where the camera is now; the controller then believes it is where its commanded path had got to."""
+        if not self.moving:
+            return
+        self._belief = self._belief_now()
+        self._from = self._to = self._truth
+        self._duration = self._elapsed = 0.0
+
+    def _belief_now(self) -> Aim:
+        """What the encoders read at this instant: the commanded path at the motion's progress."""
+        if not self.moving:
+            return self._belief
+        t = self._elapsed / self._duration
+        return self._bfrom.lerp(self._belief, t * t * (3.0 - 2.0 * t))
+
     def wait(self) -> None:
         while self.moving:
             self._world.advance(max(self._duration - self._elapsed, 1e-4))
@@ -180,6 +196,7 @@ class Head:
 
     def _command(self, aim: Aim) -> None:
         before = self._belief
+        self._bfrom = self._belief_now()
         self._belief = aim
         self._from = self._truth
         self._to = self.land(before, aim)
