@@ -179,6 +179,9 @@ class CameraHead(Protocol):
 
     def wait(self) -> None: ...
 
+    def stop(self) -> None:
+        """Stop where it is now (a motion watched by a module, §6.7: start it, sense, until the condition, stop)."""
+
 
 @runtime_checkable
 class Camera(Protocol):
