@@ -21,14 +21,12 @@ stand-by head, instead swings its ``move`` round the point it verges on.)
 
 Motions are asynchronous and can be interrupted (§6.7: the mating loop is
 "start a motion, grab a window, process, until the condition, then stop"):
-``stop()`` halts the head where it is at that instant, and the controller then
-believes it is where it stopped.  Motions that would put an optical centre
+``stop()`` (``sim.head.Head``'s) halts the head where it is at that instant,
+and the controller then believes it is where it stopped.  Motions that would put an optical centre
 within ``FLOOR`` mm of the table are refused by name (a ``ValueError``, which
 the module calling it reports).
 """
 from __future__ import annotations
-
-from dataclasses import replace
 
 import numpy as np
 
@@ -42,16 +40,11 @@ from sim.stereo import StereoGeometry, StereoHead
 FLOOR = 15.0
 
 
-def _smooth(t: float) -> float:
-    return t * t * (3.0 - 2.0 * t)
-
-
 class ActiveHead(StereoHead):
     """A :class:`somass.devices.CameraHead` (with ``stop``): two verged cameras on the Adept's 5 DOF."""
 
     def __init__(self, world, start: Aim, geometry: StereoGeometry, rng: np.random.Generator):
         super().__init__(world, start, geometry, rng)
-        self._bfrom = start
         self.start_draw: StartDraw | None = None   #: what the seed drew for the start (sim only)
 
     # --- CameraHead ---------------------------------------------------------
@@ -63,34 +56,14 @@ class ActiveHead(StereoHead):
         """Start a motion of *d* mm along the line of sight (in, towards what it looks at, is positive)."""
         self.move(0.0, 0.0, d)
 
-    def stop(self) -> None:
-        """Stop where the head is now; the controller believes it is where it stopped."""
-        if not self.moving:
-            return
-        self._belief = self._belief_now()
-        self._from = self._to = self._truth
-        self._duration = self._elapsed = 0.0
-
     # --- the motion -----------------------------------------------------------
-    def _belief_now(self) -> Aim:
-        """What the encoders read at this instant (the commanded path at the motion's progress)."""
-        if not self.moving or self._duration <= 0.0:
-            return self._belief
-        return self._bfrom.lerp(self._belief, _smooth(self._elapsed / self._duration))
-
     def _command(self, aim: Aim) -> None:
         for side in ("left", "right"):
             z = float(self.eye(side, aim).matrix[2, 3])
             if z < FLOOR:
                 raise ValueError(f"stereo head: that motion would take the {side} camera to {z:.0f} mm above "
                                  f"the table (at least {FLOOR:g} mm)")
-        self._bfrom = self._belief_now()
         super()._command(aim)
-
-    def land(self, before: Aim, after: Aim) -> Aim:
-        """The Adept lands within its accuracy (tenths of a mm, §4.1.1) of where it was sent."""
-        e = self._rng.normal(0.0, self.geometry.accuracy / np.sqrt(3.0), 3)
-        return replace(after, position=tuple(np.asarray(after.position) + e))
 
 
 def adept_head(world, spec, seed: int) -> ActiveHead:
