@@ -727,16 +727,21 @@ def reach_accuracy_cmd(n: int, seed: int, max_rotation: float, cell: str | None,
 
 
 
-def _stereo_trials(cell: str, seed: int, lean: float | None):
+def _stereo_trials(cell: str, seed: int, lean: float | None, faults: tuple = ()):
     """The trial factory of the stereo stacking test: the composition root builds each trial's cell."""
     from sim.stereo_trial import trial
     from somass.experiments.stereo_stack import StackSetup
 
     def make(i: int) -> StackSetup:
-        sc, grasps, verified, frames, sim_time, blind = trial(cell, seed + i, lean)
-        return StackSetup(sc.devices, sc.locations["place"], sc.locations["view"], grasps, verified, frames,
-                          sim_time, blind)
+        sc, grasps, verified, frames, sim_time, blind = trial(cell, seed + i, lean, faults)
+        loc = sc.locations
+        return StackSetup(sc.devices, loc["place"], loc["view"], grasps, verified, frames, sim_time, blind,
+                          loc.get("grid_lo"), loc.get("grid_hi"))
     return make
+
+
+#: ``--fault camera-bump`` on the stereo cell, written bare: a fixed camera turned 2° and shifted 10 mm
+STEREO_BUMP = "camera-bump:2,10"
 
 
 @experiment_group.command("stereo-stack")
@@ -746,15 +751,21 @@ def _stereo_trials(cell: str, seed: int, lean: float | None):
               help="The first stack's seed; stack i has seed SEED+i (1000 on: seeds nobody tuned on).")
 @click.option("--cell", "cell", default="stereo", show_default=True, help="The cell file or bundled cell name.")
 @click.option("--blind", is_flag=True, help="Also send the RTX to each block by its own kinematics (§5.6).")
-@click.option("--lean", type=click.FloatRange(min=0.0, max=30.0), default=None,
-              help="Fix the lean of the RTX's vertical axis (degrees; default: drawn per seed, 0-5).")
+@click.option("--lean", "lean", default=None,
+              help="Fix the lean of the RTX's vertical axis (degrees, 0-30; a list 0,5,10,15 runs each and prints "
+                   "one table; default: drawn per seed, 0-5).")
+@click.option("--jacobian", type=click.Choice(["once", "broyden", "grid"]), default="broyden", show_default=True,
+              help="J: once per pick (§5.3), updated on the run (§9.2), or Domingo's stored grid (§5.7).")
+@click.option("--fault", "faults", multiple=True,
+              help=f"Inject a fault (sim/faults.py); bare camera-bump is {STEREO_BUMP} at a seeded time.")
 @click.option("--json", "as_json", is_flag=True, help="Print the stacks as JSON; the last line is the summary.")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
-def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: float | None, as_json: bool,
-                     output: str | None) -> None:
+def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: str | None, jacobian: str, faults: tuple,
+                     as_json: bool, output: str | None) -> None:
     """The stacking test of chapter 5 (thesis §5.5): grasp error and yaw from the truth at each grasp, moves per
     pick, stacks verified, the vision rate; with --blind, the RTX's kinematics alone beside it (§5.6)."""
 
+    from sim.faults import FaultError, parse_all
     from somass.atomic import OutputError, check_parent
     from somass.experiments import stereo_stack as ss
 
@@ -763,15 +774,36 @@ def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: float | No
             check_parent(output)
         except OutputError as exc:
             _fail_output(exc)
-    make = _stereo_trials(str(_data_path("cell", cell)), seed, lean)
+    leans: list[float | None] = [None]
+    if lean is not None:
+        try:
+            leans = [float(v) for v in lean.split(",")]
+        except ValueError:
+            click.echo(f"error: --lean {lean!r}: expected degrees or a list such as 0,5,10,15", err=True)
+            raise SystemExit(EXIT_BAD_INPUT)
+        if any(not 0.0 <= v <= 30.0 for v in leans):
+            click.echo(f"error: --lean {lean!r}: each lean must be in [0, 30] degrees", err=True)
+            raise SystemExit(EXIT_BAD_INPUT)
+    specs = tuple(STEREO_BUMP if f.strip().lower() == "camera-bump" else f for f in faults)
+    try:
+        parsed = parse_all(specs)
+    except FaultError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
+    fault = " ".join(f.text for f in parsed) or None
 
     def progress(items):
         with click.progressbar(items, label="stereo stacks", file=sys.stderr) as bar:
             yield from bar
 
-    report = ss.run(n, make, seed=seed, blind=blind, progress=progress)
+    reports = {}
+    for lv in leans:
+        make = _stereo_trials(str(_data_path("cell", cell)), seed, lv, parsed)
+        reports[lv] = ss.run(n, make, seed=seed, blind=blind, progress=progress, jacobian=jacobian, fault=fault,
+                             lean=lv)
+    report = reports[leans[0]] if len(leans) == 1 else ss.LeanSeries(reports)
     _emit_experiment(ss, report, output, as_json)
-    raise SystemExit(EXIT_OK if report.summary()["verified"] == n else EXIT_FAILED)
+    raise SystemExit(EXIT_OK if report.summary()["verified"] == n * len(leans) else EXIT_FAILED)
 
 
 @experiment_group.command("vision-assembly")
