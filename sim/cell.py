@@ -16,6 +16,7 @@ from pathlib import Path
 
 from sim import seeds
 from sim.adept import AdeptArm, AdeptErrors, AdeptGripper, SweepEdge
+from sim.block_line import lay
 from sim.rtx_arm import RTXArm, RTXArmErrors
 from sim.cellfile import CellSpec, load
 from sim.clock import SimClock
@@ -45,6 +46,8 @@ class SimCell:
 
 def make_parts(spec: CellSpec, seed: int, disturbance: tuple[float, float] | None = None) -> dict[str, Part]:
     """The parts as this seed has them: sizes within ``tolerance``, poses within the disturbance."""
+    if spec.line is not None and disturbance is None:
+        return lay(spec, seed)       # chapter 5's blocks: in a line anywhere in the working area
     xy, yaw = disturbance if disturbance is not None else spec.disturbance
     tol = seeds.stream(seed, "tolerance")
     dist = seeds.stream(seed, "disturbance")
