@@ -65,6 +65,16 @@ class Disturbance:
 
 
 @dataclass(frozen=True)
+class LineLayout:
+    """Chapter 5's blocks in a line anywhere in the working area (§5.3.2, §5.5; ``sim.block_line``)."""
+
+    area: tuple[float, float, float, float] = (-125.0, 125.0, 260.0, 440.0)   #: x0, x1, y0, y1 mm
+    spacing: tuple[float, float] = (85.0, 100.0)   #: mm between neighbours' centres (drawn per gap)
+    heading: float = 12.0    #: ± degrees of the line from the x axis
+    yaw: float = 45.0        #: ± degrees of each block's turn (45: any, for a cube)
+
+
+@dataclass(frozen=True)
 class Tolerance:
     cube: float = 0.3    #: ± mm of each part's cube size
 
@@ -73,6 +83,8 @@ class Tolerance:
 BOUNDS: Mapping[str, Mapping[str, Any]] = {
     "disturbance": {"xy": Bound(0.0, 200.0), "yaw": Bound(0.0, 180.0)},
     "tolerance": {"cube": Bound(0.0, math.inf)},
+    "line": {"area": Bound(-2000.0, 2000.0), "spacing": Bound(1.0, 1000.0), "heading": Bound(0.0, 45.0),
+             "yaw": Bound(0.0, 180.0)},
     "adept": {"repeatability": Bound(0.0, 10.0), "accuracy": Bound(0.0, 50.0), "speed": Bound(1.0, 2000.0),
               "home": Bound(-1000.0, 1000.0)},
     # the step: nothing may move more than a fraction of a cube per step (0.02 s at the 300 mm/s transit
@@ -88,7 +100,7 @@ BOUNDS: Mapping[str, Mapping[str, Any]] = {
 }
 
 #: The top-level sections only the simulator reads.
-SIM_KEYS = frozenset({"disturbance", "tolerance", "adept", "rtx", "physics", "camera", "lamp", "overview",
+SIM_KEYS = frozenset({"disturbance", "tolerance", "line", "adept", "rtx", "physics", "camera", "lamp", "overview",
                       "stereo", "fixed"})
 
 
@@ -106,6 +118,7 @@ class CellSpec:
     regrasp: RegraspTable | None = None
     optics: Optics = field(default_factory=Optics)
     raw: Mapping[str, Any] = field(default_factory=dict)   #: the parsed TOML, for derived cells (``with_tables``)
+    line: LineLayout | None = None   #: ``[line]``: the parts laid in a line per seed (``sim.block_line``)
 
     # --- the nominal cell's values, by their old names --------------------
     @property
@@ -200,7 +213,29 @@ def _sim_sections(doc: CellDocument, nom: NominalCell) -> CellSpec:
         if name not in nom.devices.fixed:
             raise r.fail(f"fixed.{name}", f"no fixed camera {name!r} in [devices].fixed "
                                           f"({', '.join(nom.devices.fixed) or 'none'})")
-    return CellSpec(nom, (dist.xy, dist.yaw), tol.cube, arm, physics, hand, edge, regrasp, optics, d)
+    line = _line(r, d, nom)
+    return CellSpec(nom, (dist.xy, dist.yaw), tol.cube, arm, physics, hand, edge, regrasp, optics, d, line)
+
+
+def _line(r: Reader, d: Mapping[str, Any], nom: NominalCell) -> LineLayout | None:
+    """``[line]``, checked: an area, and spacings that keep the blocks apart and fit in it."""
+    if "line" not in d:
+        return None
+    line = r.fill(LineLayout(), r.table(d, "line"), "line", BOUNDS["line"])
+    x0, x1, y0, y1 = line.area
+    if len(line.area) != 4 or not (x0 < x1 and y0 < y1):
+        raise r.fail("line.area", f"expected [x0, x1, y0, y1] with x0 < x1 and y0 < y1, got {list(line.area)}")
+    lo, hi = line.spacing
+    if len(line.spacing) != 2 or lo > hi:
+        raise r.fail("line.spacing", f"expected [least, most] mm, got {list(line.spacing)}")
+    if lo <= nom.cube * math.sqrt(2.0):
+        raise r.fail("line.spacing", f"{lo:g} mm: blocks of {nom.cube:g} mm this close may touch (at most a "
+                                     f"diagonal, {nom.cube * math.sqrt(2.0):.1f} mm, apart)")
+    if 2.0 * lo + nom.cube > x1 - x0:
+        raise r.fail("line.spacing", f"three blocks {lo:g} mm apart do not fit in the area's {x1 - x0:g} mm")
+    if len(nom.parts) != 3:
+        raise r.fail("line", f"a line layout lays three blocks, not {len(nom.parts)}")
+    return line
 
 
 def spec_of(doc: CellDocument) -> CellSpec:

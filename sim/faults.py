@@ -20,7 +20,11 @@ Specs (``--fault``, repeatable):
 * ``camera-bump:DEG,MM[@T]`` — at sim time T seconds (default
   :data:`DEFAULT_BUMP_TIME_S`) the RTX's camera is knocked: turned by DEG
   degrees and shifted by MM mm, in directions drawn from the seed; the knock
-  stays (every later landing is off by as much);
+  stays (every later landing is off by as much).  On a cell with fixed
+  cameras and no camera head (chapter 5's pair) one of the fixed cameras,
+  drawn from the seed, is knocked on its stand the same way; without @T the
+  time is drawn from the seed, uniformly in :data:`FIXED_BUMP_WINDOW_S`
+  (within a three-block stack, so mostly in the middle of a pick);
 * ``lighting:F`` — the lamp's ambient and diffuse shares times F;
 * ``backlash:F`` — the RTX's pan and tilt backlash times F;
 * ``part-shift:ID,MM`` — part ID moved MM mm (direction drawn from the seed)
@@ -42,6 +46,9 @@ from sim import seeds
 #: the sensorless chair runs ~190 s, so there the knock comes after it ends and
 #: costs nothing, as it should: no module of that plan looks).
 DEFAULT_BUMP_TIME_S = 300.0
+#: Sim seconds within which a fixed camera's bump comes when the spec gives no time: a stereo stack
+#: (plans/stack-blocks.txt on the stereo cell) runs some 40-45 s of sim time, its first pick from about 3 s.
+FIXED_BUMP_WINDOW_S = (5.0, 35.0)
 #: How far (mm) the hand rises above where it closed on a part before a
 #: slipping grasp lets go: the part slips as it is lifted (§4.1.3's lift).
 SLIP_RISE_MM = 10.0
@@ -238,8 +245,59 @@ class CameraBump:
         h.land = lambda before, after: self.knock(land(before, after))
 
 
+@dataclass
+class FixedCameraBump:
+    """World actor: at sim time ``at`` a fixed camera is turned about a seeded axis and shifted, and stays so."""
+
+    world: Any
+    mount: Any
+    name: str
+    at: float
+    axis: tuple[float, float, float]
+    degrees: float
+    offset: tuple[float, float, float]
+    done: bool = False
+
+    def step(self, dt: float) -> None:
+        if self.done or self.world.now < self.at:
+            return
+        self.done = True
+        import cv2
+        import numpy as np
+
+        from sim.camera import PinholeCamera
+        from somass.geometry import Transform
+
+        lens = self.mount.lens
+        r, _ = cv2.Rodrigues(np.radians(self.degrees) * np.asarray(self.axis, dtype=float))
+        m = np.array(lens.pose.matrix, dtype=float)
+        m[:3, :3] = r @ m[:3, :3]                 # turned about its own optical centre
+        m[:3, 3] = m[:3, 3] + np.asarray(self.offset)
+        self.mount.lens = PinholeCamera(Transform(m), lens.focal, lens.size)
+
+
+def _bump_fixed(simcell: Any, fault: Fault, seed: int) -> None:
+    mounts = getattr(simcell.rig, "mounts", {}) if simcell.rig is not None else {}
+    if not mounts:
+        raise FaultError(f"--fault {fault.text!r}: error: this cell has no camera head and no fixed camera")
+    rng = seeds.stream(seed, "fault/camera-bump")
+    deg, mm = fault.values
+    names = sorted(mounts)
+    name = names[int(rng.integers(len(names)))]
+    u = rng.normal(0.0, 1.0, 3)
+    u = u / max(float(sum(v * v for v in u)) ** 0.5, 1e-9)
+    d = rng.normal(0.0, 1.0, 3)
+    d = d / max(float(sum(v * v for v in d)) ** 0.5, 1e-9)
+    at = float(rng.uniform(*FIXED_BUMP_WINDOW_S)) if fault.at is None else fault.at
+    simcell.world.add_actor(FixedCameraBump(simcell.world, mounts[name], name, at, tuple(float(v) for v in u), deg,
+                                            tuple(float(mm * v) for v in d)))
+
+
 def _bump_camera(simcell: Any, fault: Fault, seed: int) -> None:
     head = getattr(simcell.rig, "head", None) if simcell.rig is not None else None
+    if head is None and getattr(simcell.rig, "mounts", None):
+        _bump_fixed(simcell, fault, seed)
+        return
     if head is None:
         raise FaultError(f"--fault {fault.text!r}: error: this cell has no camera head")
     rng = seeds.stream(seed, "fault/camera-bump")

@@ -49,6 +49,16 @@ STEREO_ROBOTS = ("stereo", "adept")
 STAND = (40.0, 40.0, 60.0)
 
 
+class FixedMount:
+    """A fixed camera's stand: the lens it holds now (a bump, ``sim.faults``, replaces it; never for modules)."""
+
+    def __init__(self, lens: PinholeCamera):
+        self.lens = lens
+
+    def __call__(self) -> PinholeCamera:
+        return self.lens
+
+
 @dataclass(frozen=True)
 class Placement:
     """What a seed drew for a camera (truth: for tests and the notes, never for modules)."""
@@ -72,6 +82,7 @@ class Rig:
     optics: Optics
     placement: Placement | None                   #: the RTX camera's, when the cell has one
     stands: dict[str, tuple[float, float, float]] = field(default_factory=dict)   #: fixed cameras' eyes
+    mounts: dict[str, FixedMount] = field(default_factory=dict)   #: fixed cameras' stands (a bump moves them)
 
     # --- chapter 4's names (the rig of the default cell) -------------------
     @property
@@ -165,6 +176,7 @@ def attach(world, spec: Any, seed: int) -> Rig:
     cameras: dict[str, FrameGrabber] = {}
     carriers: dict[str, str] = {}
     stands: dict[str, tuple[float, float, float]] = {}
+    mounts: dict[str, FixedMount] = {}
     rig_box: list[Rig] = []
     pl = None
 
@@ -201,15 +213,15 @@ def attach(world, spec: Any, seed: int) -> Rig:
         rng = stream(seed, f"fixed/{name}")
         eye = tuple(float(v) for v in np.asarray(fc.eye) + rng.uniform(-fc.spread, fc.spread, size=3))
         focal = float(rng.uniform(*fc.focal)) * fc.size[0] / 512.0
-        lens = PinholeCamera(look_at(eye, fc.target), focal, fc.size)
+        mounts[name] = FixedMount(PinholeCamera(look_at(eye, fc.target), focal, fc.size))
         stands[name] = eye
-        cameras[name] = FrameGrabber(world, lambda lens=lens: lens, renderer(f"fixed/{name}", fc.size), fc.period)
+        cameras[name] = FrameGrabber(world, mounts[name], renderer(f"fixed/{name}", fc.size), fc.period)
 
     ov = optics.overview
     ov_lens = PinholeCamera(look_at(ov.eye, ov.target), ov.focal, ov.size)
     overview = FrameGrabber(world, lambda: ov_lens, renderer("overview", ov.size), 0.0,
                             scene=lambda: list(world.solids()) + rig_box[0].bodies(), advances=False)
-    rig = Rig(heads, cameras, carriers, decl.primary, overview, optics, pl, stands)
+    rig = Rig(heads, cameras, carriers, decl.primary, overview, optics, pl, stands, mounts)
     rig_box.append(rig)
     return rig
 

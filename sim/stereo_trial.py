@@ -14,6 +14,7 @@ from typing import Callable
 
 
 from sim.cell import SimCell, build
+from sim.faults import apply as apply_faults
 from sim.score import score_stack
 from somass.geometry import Transform
 
@@ -62,9 +63,13 @@ def blind(cell, seed: int, lean: float | None = None) -> list[tuple[float, float
     return out
 
 
-def trial(cell, seed: int, lean: float | None = None):
-    """(the built cell, grasps reader, verified(), frames(), sim_time(), blind()) for one seed."""
+def trial(cell, seed: int, lean: float | None = None, faults: tuple = ()):
+    """(the built cell, grasps reader, verified(), frames(), sim_time(), blind()) for one seed.
+
+    *faults* (``sim.faults.Fault``) are injected into the built cell before the run.
+    """
     sc = build(cell, seed, lean=lean)
+    apply_faults(sc, faults, seed)
     grasps = record_grasps(sc)
     cams = [sc.devices.cameras[c] for c in ("left", "right")]
     return (sc, grasps, lambda: score_stack(sc.world, BLOCKS, sc.spec.cube).verified,

@@ -14,12 +14,21 @@ J⁻¹ x, x the image vector from the tool point to the block's centroid: the
 tool point ends at the block's centre, between the fingers.  ``pick`` knows
 neither the hand's height nor the block's (§5.6): less than chapter 4's
 ``hand-approach``.
+
+``pick-using(p, jacobian)`` is the same with the J strategy given
+(:mod:`~somass.modules.stereo.jacobian`: one J per pick, J updated on the
+run, or Domingo's stored matrices); ``pick(p)``, the thesis's, updates J on
+the run (§9.2), the strategy that copes with a camera knocked mid-pick.
 """
 from __future__ import annotations
 
-import numpy as np
+import math
 
+
+
+from somass.modules.stereo.calibrate import STEPS
 from somass.modules.stereo.design import CAMERAS, FAMILY
+from somass.modules.stereo.jacobian import Broyden, JacobianStrategy
 from somass.modules.stereo.devices import motor_arm
 from somass.modules.stereo.views import BlockHandle, StereoServo
 from somass.registry import ModuleFailure, behaviour, param
@@ -30,36 +39,52 @@ from somass.registry import ModuleFailure, behaviour, param
 LEAN_LIMIT = 15.0
 
 
-@behaviour(
-    "pick",
-    objective="Pick up block p: find the hand, calibrate, servo above, down half, above again, turn parallel "
-              "on one camera, then blind down by the z J gives, close, and back up.",
-    params=(param("p", "handle", "in", "the block, a handle from get-three-blocks"),),
+_SPEC = dict(
     assumptions=("the hand is empty, above the working area and in view of both cameras",
                  "the robot's vertical axis is within about ±10° of vertical (§7.4)",
-                 "the block has not moved since get-three-blocks saw it", "the cameras do not move"),
-    uses=("find-hand-stereo", "calibrate", "hand-move-above-stereo", "hand-move-down-half-stereo",
-          "hand-rotate-to-parallel-fixed", "hand-move-motors",
-          "open-fingers", "close-fingers"),
+                 "the block has not moved since get-three-blocks saw it"),
     failures=("the vertical axis leans beyond what move-above-then-down-half tolerates",
               "the fingers closed on nothing", "(and its callees': J ill-conditioned, the servo not converging, "
                                                "a block not seen in both cameras)"),
     requires=("hand-empty",), ensures=("part-in-hand", "J-valid"), breaks=("hand-empty",),
     knows=(), senses=("stereo-cameras", "camera", "finger-sensor"),
     coupling=("closed-loop", "each servo move", "the hand is above the block, then the blind grasp"),
-    section="§5.3.2, §5.6, §7.4, appendix A", family=FAMILY,
+    section="§5.3.2, §5.6, §5.7, §7.4, §9.2, appendix A", family=FAMILY,
 )
-def pick(ctx, p):
+
+
+def calibration_moves(cal) -> int:
+    """The motor moves ``calibrate`` made for *cal*: one per axis, and one more for each doubling."""
+    return sum(1 + round(math.log2(max(abs(float(cal.moves[k, k])) / STEPS[k], 1.0))) for k in range(3))
+
+
+@behaviour(
+    "pick-using",
+    objective="Pick up block p with the J strategy given: find the hand, J (calibrate, or the stored matrices), "
+              "servo above, down half, above again, turn parallel on one camera, blind down by J's z, close, up.",
+    params=(param("p", "handle", "in", "the block, a handle from get-three-blocks"),
+            param("jacobian", "value", "in", "the J strategy (somass.modules.stereo.jacobian): Once, Broyden, Grid")),
+    uses=("find-hand-stereo", "calibrate", "hand-move-above-stereo", "hand-move-down-half-stereo",
+          "hand-rotate-to-parallel-fixed", "hand-move-motors", "open-fingers", "close-fingers"),
+    **_SPEC,
+)
+def pick_using(ctx, p, jacobian):
     if not isinstance(p, BlockHandle):
         raise ModuleFailure("pick", f"{p!r} is not a block handle (write it with get-three-blocks)")
+    if not isinstance(jacobian, JacobianStrategy):
+        raise ModuleFailure("pick", f"{jacobian!r} is not a J strategy (once, broyden or grid)")
     arm = motor_arm(ctx, "pick")
     hand = ctx.call("find-hand-stereo")
-    cal, hand = ctx.call("calibrate", hand)
+    if jacobian.calibrates:
+        cal, hand = ctx.call("calibrate", hand)
+        made = calibration_moves(cal)
+    else:
+        cal, made = jacobian.at(None, ctx.hand().here().position), 0
     for cam in CAMERAS:
         if cal.lean(cam) > LEAN_LIMIT:
             raise ModuleFailure("pick", f"the hand's vertical axis leans {cal.lean(cam):.0f}° from the vertical in "
                                         f"the {cam} camera (at most {LEAN_LIMIT:g}° for move-above-then-down-half)")
-    servo = StereoServo(hand, cal)
+    servo = StereoServo(hand, cal, jacobian, calibration_moves=made)
     ctx.call("hand-move-above-stereo", p, servo)
     down = ctx.call("hand-move-down-half-stereo", p, servo)
     ctx.call("hand-move-above-stereo", p, servo)
@@ -78,3 +103,15 @@ def pick(ctx, p):
     ctx.call("hand-move-motors", 0.0, 0.0, -(z + down))
     arm.wait()
     return servo
+
+
+@behaviour(
+    "pick",
+    objective="Pick up block p: find the hand, calibrate, servo above, down half, above again, turn parallel "
+              "on one camera, then blind down by the z J gives, close, and back up (J updated on the run).",
+    params=(param("p", "handle", "in", "the block, a handle from get-three-blocks"),),
+    uses=("pick-using",),
+    **_SPEC,
+)
+def pick(ctx, p):
+    return ctx.call("pick-using", p, Broyden())

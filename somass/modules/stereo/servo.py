@@ -1,39 +1,52 @@
 """Servoing the hand on the image error through J⁻¹ (thesis §5.2, §5.3.1, §7.4).
 
-``hand-move-above-stereo``: "x = vector from hand to block p; v = Jinv * x;
-hand-move(v.x) ;; no vertical motion; until no movement" (§7.4).  The
-vertical component dropped is m3's: the hand ends above the block along
-the line an m3 motion makes, so a leaning vertical axis is compensated
-(J's third column has the lean in it), as long as the decoupling of the
+``hand-move-above-stereo``: "repeat x = vector from hand to block p; v =
+Jinv * x; hand-move(v.x) ;; no vertical motion; until no movement" (§7.4).
+The vertical component dropped is m3's: the hand ends above the block along
+the line an m3 motion makes, so a leaning vertical axis is compensated (J's
+third column has the lean in it), as long as the decoupling of the
 horizontal and vertical motions holds (§7.4: within about ±10°).
-``hand-move-down-half-stereo``: v = J⁻¹ x, and m3 moves by half of v's
-m3 component; the image motion it makes becomes J's m3 column there
-(:func:`~somass.modules.stereo.calibrate.updated`), so the next
-hand-move-above-stereo aligns the hand along the vertical as it looks above
-the block, not as it looked where ``calibrate`` ran.  With ``broyden``
-(the default, §9.2: "the calibration matrix can be updated on the run")
-every horizontal move corrects J the same way along the move it made:
-``calibrate``'s J is made where the hand starts, up to 15 cm from the
-block in this cell, and the RTX's joint space is far from linear over that.
+
+"Until no movement" is read as the listing has it: the move is made, and the
+loop ends when the move it made was small.  Small is against the distance
+still to go: a share (:data:`SETTLE_SHARE`) of the image error's length,
+which is mostly the height still between hand and block.  Above the block at
+the start that tolerance is loose (a halving and a second hand-move-above
+follow); after the halving it is half as wide; and the last move made is
+itself a correction, so what is left after it is J's error on a few pixels.
+A fixed pixel threshold asks the first hand-move-above, 14 cm up, for an
+alignment its J cannot give (the direction of J's m3 column is known to a
+degree or two, which over 180 px of height is several pixels): on seeds 0-19
+it spent five or six moves chasing a millimetre the halving then undid.
+
+``hand-move-down-half-stereo``: v = J⁻¹ x, and m3 moves by half of v's m3
+component.  What J is and whether a move changes it is the pick's
+:mod:`~somass.modules.stereo.jacobian` strategy (``servo.jacobian``): one J
+per pick, J corrected by every move seen (§9.2), or Domingo's stored
+matrices interpolated at the hand (§5.7).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from somass.modules.stereo.calibrate import updated
 from somass.modules.stereo.design import FAMILY
 from somass.modules.stereo.views import BlockHandle, StereoServo
 from somass.registry import ModuleFailure, behaviour, param
 
-STOP_PX = 0.6          #: pixels: a horizontal step whose predicted image motion is smaller is "no movement"
+STOP_PX = 0.6          #: pixels: a step whose predicted image motion is smaller is not made at all
+#: the share of the image error's length a move may be and still count as "no movement" (after it is made);
+#: chosen on seeds 0-19 of the stereo cell (1 mm of hand motion is about 1.3 px here)
+SETTLE_SHARE = 0.06
 MAX_MOVES = 16         #: hand-move-above-stereo gives up after this many moves
-#: pixels: a move that shifted the hand's image less than this does not correct J (a pixel of centroid noise
-#: or the backlash would be taken for the map)
-MIN_UPDATE_PX = 10.0
 MIN_GAIN = 0.25        #: the least share of J⁻¹'s step a move takes once steps stop closing in
 #: A servo step is cut to this share of the image error's length when J⁻¹ asks for more than the
 #: step limit in one go (a move far from where J was made is not linear)
 MAX_STEP_PX = 250.0
+
+
+def current(ctx, servo: StereoServo) -> None:
+    """servo.cal as the pick's strategy has it with the hand where the controller believes it is."""
+    servo.cal = servo.jacobian.at(servo.cal, ctx.hand().here().position)
 
 
 def error(ctx, block: BlockHandle, servo: StereoServo, expect=None) -> np.ndarray:
@@ -65,10 +78,12 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
     expect = None
     gain, last = 1.0, None
     made, before = None, None
-    for moves in range(MAX_MOVES + 1):
+    shift = 0.0
+    for moves in range(MAX_MOVES):
         x = error(ctx, p, servo, expect)
-        if made is not None and servo.broyden and float(np.linalg.norm((servo.hand.image - before)[:3])) > MIN_UPDATE_PX:
-            servo.cal = updated(servo.cal, made, servo.hand.image - before)    # what the move really did (§9.2)
+        if made is not None:
+            servo.cal = servo.jacobian.seen(servo.cal, made, servo.hand.image - before)   # what the move did
+        current(ctx, servo)
         servo.error = x
         v = servo.cal.Jinv @ x[:3]
         v[2] = 0.0
@@ -76,8 +91,6 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
         shift = float(np.linalg.norm(seen[:3]))
         if shift < STOP_PX:
             return moves
-        if moves == MAX_MOVES:
-            break
         if last is not None and shift > 0.7 * last:
             gain = max(MIN_GAIN, 0.5 * gain)    # not closing in: backlash or a J made elsewhere; take smaller steps
         last = shift
@@ -88,6 +101,11 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
         ctx.call("hand-move-motors", float(v[0]), float(v[1]), 0.0)
         expect = servo.cal.full @ v
         servo.moves += 1
+        if shift * gain < SETTLE_SHARE * float(np.linalg.norm(x[:3])):
+            # no movement: the move just made was within the tolerance of the distance still to go (the next
+            # module finds the hand again; J says the move left the height, m3 of J⁻¹ x, as it was)
+            servo.error = x - expect
+            return moves + 1
     raise ModuleFailure("hand-move-above-stereo", f"the servo did not converge in {MAX_MOVES} moves "
                                                   f"(still {shift:.1f} px to go; J: condition {servo.cal.condition:.1f})")
 
@@ -105,6 +123,7 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
     returns="the m3 motion made",
 )
 def hand_move_down_half_stereo(ctx, p: BlockHandle, servo: StereoServo) -> float:
+    current(ctx, servo)
     v = servo.cal.Jinv @ error(ctx, p, servo)[:3]
     if v[2] >= 0.0:
         raise ModuleFailure("hand-move-down-half-stereo", "the block is not below the hand (J⁻¹ says up)")
@@ -113,7 +132,7 @@ def hand_move_down_half_stereo(ctx, p: BlockHandle, servo: StereoServo) -> float
     move = np.array([0.0, 0.0, dz])
     ctx.call("hand-move-motors", *move)
     servo.hand = ctx.call("locate-hand-stereo", servo.hand, servo.cal.full @ move)
-    # what the descent looked like is J's vertical column here, above the block (perspective, §9.2)
-    servo.cal = updated(servo.cal, move, servo.hand.image - before)
+    # with J updated on the run, what the descent looked like is J's vertical column here, above the block
+    servo.cal = servo.jacobian.seen(servo.cal, move, servo.hand.image - before)
     servo.moves += 1
     return dz

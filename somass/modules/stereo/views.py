@@ -8,6 +8,7 @@ them says where anything is in the world.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -114,10 +115,11 @@ class StereoServo:
 
     hand: StereoHand
     cal: Calibration
+    #: where J comes from and what a move seen does to it (a ``somass.modules.stereo.jacobian`` strategy)
+    jacobian: Any = None
     moves: int = 0                 #: servo moves (hand-move-above-stereo and the halvings)
+    calibration_moves: int = 0     #: calibrate's moves in this pick (0 with stored matrices)
     rotations: int = 0
-    #: hand-move-above-stereo corrects J by each move it sees (Broyden, §9.2); False: one J per pick (§5.3)
-    broyden: bool = True
     #: the last image error (x_L, x_R, y_L, y_R) hand-move-above-stereo saw, block minus hand
     error: np.ndarray | None = None
     log: list[str] = field(default_factory=list)
