@@ -14,7 +14,7 @@ it against a ray-cast reference).
 
 A plate is a card of no thickness, seen from either side, lit by the lamp on
 the side the camera sees (Lambert, as a box's face is), anti-aliased on its
-outline.  It casts no shadow (its shadow would fall on the black cloth, where
+outline (by supersampling, unbiased: the tips are found by the cards' edges).  It casts no shadow (its shadow would fall on the black cloth, where
 nothing white is looked for) and is not in the physics: nothing touches it.
 """
 from __future__ import annotations
@@ -27,6 +27,7 @@ import numpy as np
 
 _SHIFT = 4                    # fixed-point bits for sub-pixel vertices, as sim.render's
 _ONE = float(1 << _SHIFT)
+SUPER = 8                     #: samples per pixel side of a plate's coverage
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,6 +107,43 @@ def rays(cam, x0: int, y0: int, x1: int, y1: int) -> tuple[np.ndarray, np.ndarra
     return np.asarray(cam.pose.matrix[:3, 3], dtype=float), d @ rot.T
 
 
+def inset(poly: np.ndarray, d: float) -> np.ndarray:
+    """The convex polygon *poly* (N×2) with every edge moved *d* inwards (the corners where the moved edges meet)."""
+    p = np.asarray(poly, dtype=float)
+    n = len(p)
+    e = np.roll(p, -1, axis=0) - p
+    area2 = float(np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1]))
+    inward = np.stack([-e[:, 1], e[:, 0]], axis=1) * (1.0 if area2 > 0 else -1.0)
+    inward /= np.maximum(np.linalg.norm(inward, axis=1, keepdims=True), 1e-12)
+    a = p + d * inward                       # a point on each moved edge
+    out = np.empty_like(p)
+    for i in range(n):
+        j = (i - 1) % n                      # the edges before and after corner i
+        m = np.array([e[j], -e[i]]).T
+        if abs(np.linalg.det(m)) < 1e-12:
+            out[i] = p[i] + d * inward[i]
+            continue
+        t = np.linalg.solve(m, a[i] - a[j])
+        out[i] = a[j] + t[0] * e[j]
+    return out
+
+
+def _coverage(uv: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Each pixel's share (0..1) inside the polygon *uv* (pixels, pixel centres at integers), by supersampling.
+
+    OpenCV's anti-aliased fill grows a polygon by about half a pixel all
+    round; a card's tip found by its edges would be a pixel or two off, so
+    the share is counted on :data:`SUPER` × :data:`SUPER` samples per pixel.
+    """
+    h, w = shape
+    canvas = np.zeros((h * SUPER, w * SUPER), np.uint8)
+    # OpenCV's fill takes in the samples on the outline too: about half a sample more all round, so the
+    # outline is drawn half a sample inside
+    poly = np.rint(inset(SUPER * (np.asarray(uv, dtype=float) + 0.5) - 0.5, 0.5) * _ONE).astype(np.int32)
+    cv2.fillConvexPoly(canvas, poly, 255, cv2.LINE_8, _SHIFT)
+    return cv2.resize(canvas, (w, h), interpolation=cv2.INTER_AREA).astype(np.float32) / 255.0
+
+
 def draw(cam, plates: Sequence[Plate], boxes: Sequence, img: np.ndarray, mask: np.ndarray, albedo: dict,
          lamp, gain: float, vignette: np.ndarray, x0: int = 0, y0: int = 0) -> int:
     """Paint *plates* over a frame where the *boxes* were drawn already; returns the pixels painted.
@@ -133,7 +171,6 @@ def draw(cam, plates: Sequence[Plate], boxes: Sequence, img: np.ndarray, mask: n
     depth = [plates[i].hit(origin, d).reshape(shape) for i in keep]
     win = (slice(by0, by1), slice(bx0, bx1))
     painted = 0
-    cover = np.zeros(shape, np.uint8)
     for k, i in enumerate(keep):
         p = plates[i]
         t = depth[k]
@@ -143,10 +180,7 @@ def draw(cam, plates: Sequence[Plate], boxes: Sequence, img: np.ndarray, mask: n
         seen = np.minimum(t, t_edge) < front
         if not seen.any():
             continue
-        cover[:] = 0
-        poly = np.rint((uv[i] - (bx0, by0)) * _ONE).astype(np.int32)
-        cv2.fillConvexPoly(cover, poly, 255, cv2.LINE_AA, _SHIFT)
-        a = np.where(seen, cover, 0).astype(np.float32) / 255.0
+        a = np.where(seen, _coverage(uv[i] - (bx0, by0), shape), 0.0).astype(np.float32)
         if not a.any():
             continue
         n = p.normal
