@@ -1,0 +1,62 @@
+"""``calibrate-with-triangle``: J from three small moves, the hand's triangle's tip as the hand (thesis §5.2, §5.3.1).
+
+"The matrix of equation (5.6) was constructed as described above" (§5.3.1):
+``calibrate``'s three motor moves and its solution J = ΔP ΔM⁻¹ with the
+condition check (:func:`somass.modules.stereo.calibrate.estimate`, the same
+moves and thresholds), the hand's reference being the tip of its triangle
+instead of the fingertips' midpoint, as appendix A's
+``calibrate-with-block`` is "same as calibrate but use block in hand instead
+of the hand" (§7.1: a longer name marks a variant).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from somass.modules.stereo.calibrate import MAX_DOUBLINGS, MIN_SHIFT, STEPS, estimate
+from somass.modules.stereo.design import FAMILY
+from somass.modules.stereo.devices import motor_arm
+from somass.modules.stereo.triangle_views import TrianglePair
+from somass.registry import ModuleFailure, behaviour, param
+
+
+@behaviour(
+    "calibrate-with-triangle",
+    objective="Find the approximate map J between hand motion and image motion with the hand's triangle's tip "
+              "as the hand: move each motor a little, observe the three image vectors, solve for J (eq. 5.6).",
+    params=(param("tips", "value", doc="TrianglePair: the tips before the moves"),),
+    assumptions=("the map is linear over the working area (§5.2)", "the cameras do not move",
+                 "both triangles stay in view of both cameras for small motor moves"),
+    uses=("hand-move-motors", "find-triangles-stereo"),
+    failures=("J is ill-conditioned", "a calibration move does not show in the images"),
+    requires=("camera-sees-hand",), ensures=("J-valid",),
+    knows=("size: the calibration moves, a few degrees and mm", "threshold: the largest condition number of J"),
+    senses=("stereo-cameras",), coupling=("closed-loop", "each calibration move", "three independent moves seen"),
+    section="§5.2, §5.3.1, appendix A (calibrate-with-block)", family=FAMILY, level="ground",
+    returns="(Calibration, TrianglePair after the moves, the moves made)",
+)
+def calibrate_with_triangle(ctx, tips: TrianglePair):
+    motor_arm(ctx, "calibrate-with-triangle")
+    moves, vectors = [], []
+    made = 0
+    for axis, step in enumerate(STEPS):
+        for _ in range(MAX_DOUBLINGS + 1):
+            dm = np.zeros(3)
+            dm[axis] = step
+            ctx.call("hand-move-motors", *dm)
+            made += 1
+            after = ctx.call("find-triangles-stereo")
+            dp = after.image - tips.image
+            tips = after
+            if float(np.linalg.norm(dp[:3])) >= MIN_SHIFT:
+                break
+            step *= 2.0
+        else:
+            raise ModuleFailure("calibrate-with-triangle", f"moving motor m{axis + 1} by {step / 2:g} showed only "
+                                                           f"{np.linalg.norm(dp[:3]):.1f} px in the images")
+        moves.append(dm)
+        vectors.append(dp)
+    try:
+        cal = estimate(np.array(moves), np.array(vectors))
+    except ModuleFailure as exc:
+        raise ModuleFailure("calibrate-with-triangle", exc.reason) from None
+    return cal, tips, made
