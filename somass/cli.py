@@ -806,6 +806,47 @@ def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: str | None
     raise SystemExit(EXIT_OK if report.summary()["verified"] == n * len(leans) else EXIT_FAILED)
 
 
+def _triangle_trials(cell: str, seed: int):
+    """The trial factory of the triangles test: the composition root builds each trial's cell and cards."""
+    from sim.triangles import trial
+    from somass.experiments.stereo_triangles import TriangleSetup
+
+    def make(i: int) -> TriangleSetup:
+        sc, tip_error, frames, sim_time = trial(cell, seed + i)
+        return TriangleSetup(sc.devices, tip_error, frames, sim_time)
+    return make
+
+
+@experiment_group.command("stereo-triangles")
+@click.option("-n", "n", type=click.IntRange(min=1), default=12, show_default=True,
+              help="Number of runs (the thesis made a dozen).")
+@click.option("--seed", type=int, default=1000, show_default=True,
+              help="The first run's seed; run i has seed SEED+i (1000 on: seeds nobody tuned on).")
+@click.option("--cell", "cell", default="stereo-triangles", show_default=True,
+              help="The cell file or bundled cell name.")
+@click.option("--json", "as_json", is_flag=True, help="Print the runs as JSON; the last line is the summary.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
+def stereo_triangles_cmd(n: int, seed: int, cell: str, as_json: bool, output: str | None) -> None:
+    """Conkie's triangles (thesis §5.3.1, figure 5-2): the hand's triangle's tip onto the table's; tip-to-tip
+    error from the truth (mean, sd, max) and iterations, beside the thesis's 1.2 mm in 12 runs, ~8 iterations."""
+    from somass.atomic import OutputError, check_parent
+    from somass.experiments import stereo_triangles as st
+
+    if output is not None:
+        try:
+            check_parent(output)
+        except OutputError as exc:
+            _fail_output(exc)
+
+    def progress(items):
+        with click.progressbar(items, label="triangle runs", file=sys.stderr) as bar:
+            yield from bar
+
+    report = st.run(n, _triangle_trials(str(_data_path("cell", cell)), seed), seed=seed, progress=progress)
+    _emit_experiment(st, report, output, as_json)
+    raise SystemExit(EXIT_OK if not report.summary()["failures"] else EXIT_FAILED)
+
+
 @experiment_group.command("vision-assembly")
 @click.option("--plans", "n_plans", type=click.IntRange(min=1, max=8), default=6, show_default=True,
               help="How many figures: the chair, then the other bundled ones by name (the thesis ran 6 plans).")
