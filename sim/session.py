@@ -145,7 +145,11 @@ def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, 
     target = None
     try:
         if shape_cells is not None:
-            target = Target.from_header({"figure": [list(c) for c in shape_cells]}, sc.locations, sc.spec.cube)
+            # the figure alone, but each part less the padding its plan gave it (a finger gap is 26 mm)
+            fig: dict = {"figure": [list(c) for c in shape_cells]}
+            if header is not None and "pads" in header:
+                fig.update(pads=header["pads"], gap=header.get("gap", 0.0))
+            target = Target.from_header(fig, sc.locations, sc.spec.cube)
         elif header is not None:
             target = Target.from_header(header, sc.locations, sc.spec.cube)
     except TargetError as exc:
