@@ -46,3 +46,21 @@ def test_chair_by_reach_verifies(chair_plans, cell, seed):
 def test_plan56_reach_runs():
     r = CliRunner().invoke(cli, ["run", str(ROOT / "plans/plan56-reach.txt"), "--seed", "4"])
     assert r.exit_code == 0, r.output[-1500:]
+
+
+def test_a_finger_gap_plan_scored_against_its_figure_keeps_its_pads(tmp_path):
+    """``--shape`` scores against the figure, each part less the pads its plan's header gave it.
+
+    The cube needs a finger gap (b5 and b7 are put 13 gaps, 26 mm, further along y); scored against
+    the bare figure those two were "not in the figure" on every seed (``somass trials run ... --shape cube``).
+    """
+    import json
+
+    plan = tmp_path / "cube.txt"
+    r = CliRunner().invoke(cli, ["plan", str(ROOT / "plans/shapes/cube.shape"), "-o", str(plan)])
+    assert r.exit_code == 0, r.output
+    assert "1 finger gap" in r.output
+    r = CliRunner().invoke(cli, ["run", str(plan), "--shape", "cube", "--seed", "0", "--json"])
+    js = json.loads(r.stdout.strip().splitlines()[-1])
+    assert js["verified"], js.get("reasons")
+    assert r.exit_code == 0
