@@ -55,7 +55,7 @@ def scene(seed: int, where: str):
     arm, g, w = c.devices.hand, c.devices.gripper, c.world
     if where == "open":
         b = w.parts["b3"]
-        arm.move_to(Transform.xyz_rz(b.x, b.y + 45.0, 40.0, 90.0))
+        arm.move_to(Transform.xyz_rz(b.x, b.y + 40.0, 40.0, 90.0))
         arm.wait()
         return c
     p = w.parts["b2"]
@@ -76,7 +76,7 @@ def scene(seed: int, where: str):
 @pytest.mark.parametrize("where", ["held", "open"])
 @pytest.mark.parametrize("camera", ["left", "right"])
 def test_what_is_in_front_hides_what_is_behind(where, camera):
-    c = scene(3, where)
+    c = scene(5, where)
     grabber = c.devices.cameras[camera]
     img = grabber.grab(colour=True)
     ref = reference(grabber._optics(), c.world.solids())

@@ -55,11 +55,18 @@ def test_the_experiment_prints_its_summary_as_the_last_json_line(tmp_path):
 
 
 def test_the_servo_knows_no_kinematics():
-    """Only the blind stacking moves use the controller's Cartesian kinematics; the servo moves motors (§5.6)."""
+    """Only the blind stacking moves use the controller's Cartesian kinematics; the servo moves motors (§5.6).
+
+    Domingo's stored matrices (§5.7) are the one exception, and say so: the grid's nodes are reached by the
+    controller's approximate kinematics (``calibrate-grid`` through ``hand-move-to-place``) and indexed by
+    where the controller believes the hand is (``jacobian.Grid.at``).
+    """
     from pathlib import Path
     root = Path(__file__).resolve().parents[2] / "somass" / "modules" / "stereo"
     for f in sorted(root.glob("*.py")):
         text = f.read_text()
         assert "import sim" not in text and "from sim" not in text, f
-        if f.name != "put_on.py":
+        if f.name == "jacobian.py":
+            assert text.count(".here()") == 1 and ".move" not in text, f
+        elif f.name != "put_on.py":
             assert ".here()" not in text and ".move_to(" not in text and ".move(" not in text, f

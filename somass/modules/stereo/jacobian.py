@@ -52,8 +52,8 @@ class JacobianStrategy(Protocol):
     def calibrates(self) -> bool:
         """Does each pick run ``calibrate`` (three moves) for its J?"""
 
-    def at(self, cal: Calibration, where) -> Calibration:
-        """The J to use with the hand at *where* (the controller's belief of the tool point, mm)."""
+    def at(self, cal: Calibration, arm) -> Calibration:
+        """The J to use with the *arm*'s hand where it is now (only the grid asks the controller where that is)."""
 
     def seen(self, cal: Calibration, move, change) -> Calibration:
         """J after a motor *move* that changed the image (x_L, x_R, y_L, y_R) by *change*."""
@@ -69,7 +69,7 @@ class Once:
     def calibrates(self) -> bool:
         return True
 
-    def at(self, cal: Calibration, where) -> Calibration:
+    def at(self, cal: Calibration, arm) -> Calibration:
         return cal
 
     def seen(self, cal: Calibration, move, change) -> Calibration:
@@ -87,7 +87,7 @@ class Broyden:
     def calibrates(self) -> bool:
         return True
 
-    def at(self, cal: Calibration, where) -> Calibration:
+    def at(self, cal: Calibration, arm) -> Calibration:
         return cal
 
     def seen(self, cal: Calibration, move, change) -> Calibration:
@@ -177,8 +177,10 @@ class Grid:
     def calibrates(self) -> bool:
         return False
 
-    def at(self, cal: Calibration | None, where) -> Calibration:
-        full = self.store.interpolate(where)
+    def at(self, cal: Calibration | None, arm) -> Calibration:
+        # §5.7: the stored matrices are indexed by grid co-ordinates, reached by approximate kinematics; the
+        # controller's belief of where the tool point is indexes them here
+        full = self.store.interpolate(arm.here().position)
         moves = np.eye(3)
         vectors = full.T.copy()
         c = float(np.linalg.cond(full[:3] / np.linalg.norm(full[:3], axis=0)))

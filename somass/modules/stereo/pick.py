@@ -79,7 +79,7 @@ def pick_using(ctx, p, jacobian):
         cal, hand = ctx.call("calibrate", hand)
         made = calibration_moves(cal)
     else:
-        cal, made = jacobian.at(None, ctx.hand().here().position), 0
+        cal, made = jacobian.at(None, ctx.hand()), 0
     for cam in CAMERAS:
         if cal.lean(cam) > LEAN_LIMIT:
             raise ModuleFailure("pick", f"the hand's vertical axis leans {cal.lean(cam):.0f}° from the vertical in "

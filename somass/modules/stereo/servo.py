@@ -45,8 +45,8 @@ MAX_STEP_PX = 250.0
 
 
 def current(ctx, servo: StereoServo) -> None:
-    """servo.cal as the pick's strategy has it with the hand where the controller believes it is."""
-    servo.cal = servo.jacobian.at(servo.cal, ctx.hand().here().position)
+    """servo.cal as the pick's strategy has it with the hand where it is now."""
+    servo.cal = servo.jacobian.at(servo.cal, ctx.hand())
 
 
 def error(ctx, block: BlockHandle, servo: StereoServo, expect=None) -> np.ndarray:
