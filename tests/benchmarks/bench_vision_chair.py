@@ -11,13 +11,25 @@ the figure to compare; wall time is printed beside the load average it was
 measured under.  ``--profile`` runs the seeds under cProfile and prints the
 functions that took the most time.
 
+``--against REV`` measures a speed-up as a ratio under the same load: each
+seed runs in two child processes, alternately, one on the tree as it is and
+one with the simulator files named by ``--files`` (default: all of ``sim/``
+that differ from REV) taken from git revision REV, everything else (the
+modules other engineers change meanwhile) the same.  Each row says whether
+the two runs ended in the same world to the bit (a digest of every part's
+pose, the hand's pose, the clock and the frame count), which is what a
+"same bits" optimisation must show.
+
     python tests/benchmarks/bench_vision_chair.py [--seeds 4,5,6] [--cell FILE] [--repeat N] [--profile]
+    python tests/benchmarks/bench_vision_chair.py --against REV [--files sim/render.py,...] [--seeds ...]
 """
 from __future__ import annotations
 
 import argparse
 import cProfile
+import hashlib
 import io
+import json
 import os
 import pstats
 import statistics
@@ -68,22 +80,117 @@ def warm_up(plan: str, cell: str | None) -> None:
     from sim.cell import build
     from somass.run import prepare
 
-    prepare(plan, cell=cell, shape=str(CHAIR), seed=0)
-    build(cell, 0).rig.camera.grab()
+    prepared = prepare(plan, cell=cell, shape=str(CHAIR), seed=0)
+    build(str(prepared.cell_path), 0).rig.camera.grab()
+
+
+def digest(world, frames: int) -> str:
+    """The end of a run to the bit: every part's pose, the hand's pose, the clock and the frames drawn."""
+    h = hashlib.sha256()
+    for name in sorted(world.parts):
+        h.update(name.encode())
+        h.update(world.part_pose(name).matrix.tobytes())
+    h.update(world.hand_pose.matrix.tobytes())
+    h.update(repr((world.now, frames, len(world.events))).encode())
+    return h.hexdigest()[:16]
 
 
 def one_chair(plan: str, seed: int, cell: str | None) -> dict:
-    """Run the plan on *seed*; its verdict, wall and CPU seconds, frames rendered and simulated seconds."""
+    """Run the plan on *seed*; its verdict, wall and CPU seconds, frames rendered, simulated seconds and digest."""
     from somass.cli import open_session
     from somass.run import run_trial
 
+    opened = []
+
+    def recording_open(*args, **kwargs):
+        session = open_session(*args, **kwargs)
+        opened.append(session)
+        return session
+
     with FrameCount() as fc:
         w, c = time.perf_counter(), time.process_time()
-        summary = run_trial(plan, open_session, cell=cell, shape=str(CHAIR), seed=seed)
+        summary = run_trial(plan, recording_open, cell=cell, shape=str(CHAIR), seed=seed)
         cpu, wall = time.process_time() - c, time.perf_counter() - w
     return {"seed": seed, "verified": bool(summary.get("verified")), "wall": wall, "cpu": cpu,
             "frames": fc.frames, "sim": float(summary.get("sim_time_s") or 0.0),
+            "digest": digest(opened[-1].cell.world, fc.frames) if opened else "",
             "failed": "" if summary.get("verified") else str(summary.get("error") or summary.get("reasons"))[:70]}
+
+
+def reference_tree(rev: str, files: list[str] | None, directory: str) -> list[str]:
+    """A copy of ``sim/`` in *directory* with *files* (default: those that differ from *rev*) as they were at *rev*."""
+    import shutil
+
+    shutil.copytree(ROOT / "sim", os.path.join(directory, "sim"), ignore=shutil.ignore_patterns("__pycache__"))
+    if files is None:
+        out = subprocess.run(["git", "diff", "--name-only", rev, "--", "sim"], cwd=ROOT, check=True,
+                             capture_output=True, text=True).stdout
+        files = [f for f in out.split() if f.endswith(".py")]
+    for f in files:
+        old = subprocess.run(["git", "show", f"{rev}:{f}"], cwd=ROOT, capture_output=True)
+        target = os.path.join(directory, f)
+        if old.returncode != 0:          # new since rev: the reference has no such file
+            if os.path.exists(target):
+                os.remove(target)
+            continue
+        with open(target, "wb") as fh:
+            fh.write(old.stdout)
+    return files
+
+
+def child(plan: str, seeds: list[int], cell: str | None, repeat: int) -> None:
+    """Child mode of --against: warm up, run the seeds, print one JSON line per seed."""
+    import sim
+
+    warm_up(plan, cell)
+    for seed in seeds:
+        best = None
+        for _ in range(max(1, repeat)):
+            r = one_chair(plan, seed, cell)
+            if best is None or r["cpu"] < best["cpu"]:
+                best = r
+        best["sim_package"] = os.path.dirname(sim.__file__)
+        print(json.dumps(best), flush=True)
+
+
+def against(rev: str, files: list[str] | None, plan: str, seeds: list[int], cell: str | None, repeat: int,
+            tmp: str) -> None:
+    """Each seed in two child processes, alternately on the reference tree and on this one; the ratios."""
+    ref_dir = os.path.join(tmp, "reference")
+    os.makedirs(ref_dir)
+    taken = reference_tree(rev, files, ref_dir)
+    print(f"reference: sim/ with {', '.join(taken) or 'nothing'} as at {rev}")
+    base = [sys.executable, __file__, "--child", "--plan", plan, "--repeat", str(repeat)] + \
+        (["--cell", cell] if cell else [])
+
+    def run(which: str, seed: int) -> dict:
+        env = dict(os.environ)
+        if which == "reference":
+            env["PYTHONPATH"] = ref_dir + os.pathsep + env.get("PYTHONPATH", "")
+        out = subprocess.run(base + ["--seeds", str(seed)], env=env, check=True, capture_output=True, text=True)
+        row = json.loads(out.stdout.strip().splitlines()[-1])
+        want = ref_dir if which == "reference" else str(ROOT)
+        if not row["sim_package"].startswith(want):
+            raise SystemExit(f"the {which} child imported sim from {row['sim_package']}, not {want}")
+        return row
+
+    print(f"{'seed':>5} {'ref CPU':>7} {'new CPU':>7} {'ratio':>6} {'ref wall':>8} {'new wall':>8} {'frames':>6} "
+          f"{'verified':>8}  same bits")
+    ratios, walls, same = [], [], []
+    for k, seed in enumerate(seeds):
+        order = ("reference", "new") if k % 2 == 0 else ("new", "reference")
+        got = {which: run(which, seed) for which in order}
+        r, n = got["reference"], got["new"]
+        ratios.append(n["cpu"] / r["cpu"])
+        walls.append(n["wall"] / r["wall"])
+        same.append(r["digest"] == n["digest"])
+        print(f"{seed:5d} {r['cpu']:7.2f} {n['cpu']:7.2f} {ratios[-1]:6.3f} {r['wall']:8.2f} {n['wall']:8.2f} "
+              f"{n['frames']:6d} {'yes' if n['verified'] else 'no':>8}  "
+              f"{'yes' if same[-1] else 'NO (' + r['digest'] + ' vs ' + n['digest'] + ')'}")
+    load = os.getloadavg()
+    print(f"new/reference CPU: median {statistics.median(ratios):.3f} (min {min(ratios):.3f}, max {max(ratios):.3f}); "
+          f"wall: median {statistics.median(walls):.3f}; same bits on {sum(same)}/{len(same)} seeds; "
+          f"load average {load[0]:.1f} on {os.cpu_count()} cores")
 
 
 def main() -> None:
@@ -92,10 +199,21 @@ def main() -> None:
     ap.add_argument("--cell", default=None, help="a cell file (default: the default cell)")
     ap.add_argument("--repeat", type=int, default=1, help="runs per seed; the least CPU time is kept")
     ap.add_argument("--profile", action="store_true", help="print the top functions by own time")
+    ap.add_argument("--against", metavar="REV", help="ratio against sim/ files as at git revision REV")
+    ap.add_argument("--files", help="with --against: comma-separated sim/ files to take from REV")
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--plan", help=argparse.SUPPRESS)
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
+    if a.child:
+        child(a.plan, seeds, a.cell, a.repeat)
+        return
     with tempfile.TemporaryDirectory() as tmp:
         plan = plan_chair(tmp)
+        if a.against:
+            files = [f.strip() for f in a.files.split(",") if f.strip()] if a.files else None
+            against(a.against, files, plan, seeds, a.cell, a.repeat, tmp)
+            return
         warm_up(plan, a.cell)
         prof = cProfile.Profile() if a.profile else None
         rows = []
@@ -113,10 +231,10 @@ def main() -> None:
     load = os.getloadavg()
     print(f"vision-guided chair (plan --acquire reach), cell {a.cell or 'default'}; "
           f"load average {load[0]:.1f} {load[1]:.1f} {load[2]:.1f} on {os.cpu_count()} cores")
-    print(f"{'seed':>5} {'verified':>8} {'wall s':>7} {'CPU s':>6} {'frames':>6} {'sim s':>7}  failure")
+    print(f"{'seed':>5} {'verified':>8} {'wall s':>7} {'CPU s':>6} {'frames':>6} {'sim s':>7} {'digest':>16}  failure")
     for r in rows:
         print(f"{r['seed']:5d} {'yes' if r['verified'] else 'no':>8} {r['wall']:7.2f} {r['cpu']:6.2f} "
-              f"{r['frames']:6d} {r['sim']:7.1f}  {r['failed']}")
+              f"{r['frames']:6d} {r['sim']:7.1f} {r['digest']:>16}  {r['failed']}")
     for label, group in (("all", rows), ("verified", [r for r in rows if r["verified"]])):
         if group:
             print(f"median ({label}, {len(group)}): {statistics.median(r['wall'] for r in group):.2f} s wall, "
