@@ -12,8 +12,10 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-#: Pixels: hulls this close count as one shape (anti-aliased outlines and a 3×3 closing join them).
-TOUCH = 2.0
+#: Pixels: outlines this close count as one shape.  Chapter 5's wood segmentation (a 3×3 closing of
+#: anti-aliased outlines) joins them up to about this far apart: measured on seeds 0-297 (every third),
+#: both cameras, every pair under 4.4 px apart was one blob and every pair over 4.5 px two.
+TOUCH = 4.5
 
 
 def _hull(lens, corners: np.ndarray) -> np.ndarray | None:
@@ -36,19 +38,23 @@ def hulls(cell, camera: str) -> dict[str, np.ndarray | None]:
     return {n: _hull(lens, np.concatenate(c)) if c else None for n, c in sorted(corners.items())}
 
 
-def merged(cell, camera: str, a: str = "b1", b: str = "b2") -> bool:
-    """Whether *camera* sees parts *a* and *b* as one shape (their outlines overlap or touch)."""
+def separation(cell, camera: str, a: str = "b1", b: str = "b2") -> float:
+    """Pixels between the outlines of parts *a* and *b* in *camera* (0 where they overlap; inf if one is behind)."""
     h = hulls(cell, camera)
     ha, hb = h[a], h[b]
     if ha is None or hb is None:
-        return False
+        return float("inf")
     area, _ = cv2.intersectConvexConvex(ha, hb)
     if area > 0.0:
-        return True
-    pa, pb = ha.reshape(-1, 2), hb.reshape(-1, 2)
-    near = min(abs(cv2.pointPolygonTest(hb, (float(x), float(y)), True)) for x, y in pa)
-    near = min(near, min(abs(cv2.pointPolygonTest(ha, (float(x), float(y)), True)) for x, y in pb))
-    return near < TOUCH
+        return 0.0
+    # two convex outlines: the nearest points are a vertex of one and the other's boundary
+    d = min(abs(cv2.pointPolygonTest(hb, (float(x), float(y)), True)) for x, y in ha.reshape(-1, 2))
+    return float(min(d, min(abs(cv2.pointPolygonTest(ha, (float(x), float(y)), True)) for x, y in hb.reshape(-1, 2))))
+
+
+def merged(cell, camera: str, a: str = "b1", b: str = "b2") -> bool:
+    """Whether *camera* sees parts *a* and *b* as one shape (their outlines overlap or touch)."""
+    return separation(cell, camera, a, b) < TOUCH
 
 
 def occluded_cameras(cell, cameras=("left", "right")) -> tuple[str, ...]:
