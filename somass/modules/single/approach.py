@@ -37,7 +37,7 @@ TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
     params=(param("view", "value", doc="PartView from find-part: the top corner and its edges"),),
     assumptions=("the hand is 2h above the part's top", "the camera does not move", "the part's height is known"),
     uses=("hand-move-track", "hand-move-above", "hand-rotate-to-parallel", "hand-move-down-close", "hand-move",
-          "hand-feel-edge"),
+          "hand-feel-parallel"),
     failures=("the camera is near the horizontal", "hand-move-above did not converge"),
     requires=("hand-empty", "hand-above(part)", "camera-aimed-at(part)"),
     ensures=("hand-near(part)", "T-valid"),
@@ -75,13 +75,17 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     stepped = ctx.call("hand-move-down-close", top, inward)
     if stepped > 0:
         edge_mid = _feel_for_the_face(ctx, top, inward, ay)
-    # and feel where the far edge is: the camera put it within a few mm, mostly along its line of sight
-    edge_mid = ctx.call("hand-feel-edge", top, -inward, edge_mid)
+    # and feel where the far edge is, and which way it runs: the camera put it within a few mm, mostly along
+    # its line of sight, and the hand parallel to the edge the camera chose, which may not be the face's
+    edge_mid, _turned = ctx.call("hand-feel-parallel", top, -inward, edge_mid)
+    yaw = float(hand.here().yaw)
+    ax = sv.hand_axes(yaw)[0]
+    inward = ax if float(ax @ inward) > 0 else -ax
     back = edge_mid - np.asarray(hand.here().position[:2])
     ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
     hand.wait()
     cx, cy = edge_mid + 0.5 * ctx.cube * inward
-    return ReachResult(float(cx), float(cy), float(here.yaw), servo.moves, servo.first_moves, servo.moves_to_2mm,
+    return ReachResult(float(cx), float(cy), yaw, servo.moves, servo.first_moves, servo.moves_to_2mm,
                        servo.rotations, servo.recoveries, elevation, chose)
 
 
@@ -147,6 +151,12 @@ def _to_near_point(ctx, servo: Servo, edge) -> None:
     along = sv.plane_direction(servo.T, edge.vector)
     mid_px = np.asarray(edge.start, float) + servo.T @ (0.5 * ctx.cube * along)
     b = mid_px - down2 * (NEAR / (H - NEAR))
+    ctx.call("hand-move-above", b, servo)
+    # Parallel again, now that the fingertips are next to the edge in the picture: "parallel lines project to
+    # parallel image lines" only under an affine view (§4.4.2), and 30 mm higher and a few cm off, the
+    # perspective turns the image of the same direction by a degree or two, which a low view multiplies
+    # several times in the plane (reach-accuracy seed 3, trial 1: 9° off, 5° after this).
+    ctx.call("hand-rotate-to-parallel", edge, servo)
     ctx.call("hand-move-above", b, servo)
 
 
