@@ -16,7 +16,12 @@ from somass.vision.motion import changed, subtract_pictures
 from somass.vision.pipeline import grey
 
 WHITE_CHROMA = 28       #: a colourless pixel's channels differ by less than this (grey levels)
-STEP_PX = 2.0           #: pixels: a boundary further than this from its corner-to-corner chord has a step in it
+#: pixels: a boundary further than this from its corner-to-corner chord is not one straight edge (a digital
+#: straight line stays within about a pixel of the chord between two of its own pixels).  It was 2: a gentle
+#: bend where a neighbouring cube's side carries on almost in line with the top face's edge (the ell seen
+#: 26° down, reach-accuracy seed 3 trial 1: 1.3 px off the chord, the chord 2° off the face's edge) was taken
+#: for the edge, and a low view turns 2° in the picture into 5° or more on the table.
+STEP_PX = 1.0
 FINGER_CHANGE = 12      #: grey levels of difference between the closed and open pictures that mark a finger
 FINGER_GROW = 5         #: pixels: the finger regions are dilated by this square, so no finger edge is left
 TRACK_MARGIN_MIN = 24   #: pixels: the least margin round both fingertips in the tracking window
