@@ -25,7 +25,26 @@ from somass.registry import ModuleFailure, behaviour, param
 #: pixels: a block found again is within this of where its handle saw it (the blocks do not move until
 #: picked; the image noise is a pixel or two, and the nearest other block is some 60 px away)
 MATCH_RADIUS = 25.0
+#: pixels: farther than MATCH_RADIUS, a blob is still taken for the block out to this, if it is the only one near:
+#: the next nearest is at least AMBIGUITY times as far (a knocked camera shifts every block alike, §9.2; the
+#: blocks lie 85 mm or more apart, some 60 px or more in either image)
+WIDE_RADIUS = 70.0
+AMBIGUITY = 2.0
 BLOCKS = 3
+
+
+def find_again(blobs: list, at) -> object | None:
+    """The blob that is the block its handle saw at *at*: the nearest within MATCH_RADIUS, or the only one near."""
+    near = nearest(blobs, at, MATCH_RADIUS)
+    if near is not None:
+        return near
+    by = sorted(blobs, key=lambda b: float(np.hypot(b.centroid[0] - at[0], b.centroid[1] - at[1])))
+    if not by:
+        return None
+    d = [float(np.hypot(b.centroid[0] - at[0], b.centroid[1] - at[1])) for b in by[:2]]
+    if d[0] <= WIDE_RADIUS and (len(d) == 1 or d[1] >= AMBIGUITY * d[0]):
+        return by[0]
+    return None
 
 
 def match(left: list, right: list, n: int = BLOCKS) -> list[tuple]:
@@ -68,10 +87,11 @@ def get_three_blocks_stereo(ctx, b1, b2, b3):
 
 @behaviour(
     "find-block-stereo",
-    objective="Find a block again in both cameras: the wooden blob nearest where its handle saw it; its "
-              "centroid in each.",
+    objective="Find a block again in both cameras: the wooden blob nearest where its handle saw it (or, a "
+              "little farther, the only one near there); its centroid in each.",
     params=(param("block", "value", doc="BlockHandle"),),
-    assumptions=("the block has not moved since its handle was made", "the cameras have not moved"),
+    assumptions=("the block has not moved since its handle was made",
+                 "the cameras have moved, if at all, less than the blocks lie apart in the images"),
     failures=("the block is not seen in both cameras",),
     knows=("threshold: how far a block may be from its handle in the image",), senses=("stereo-cameras",),
     coupling="perception", section="§5.4, §7.4", family=FAMILY, level="ground",
@@ -83,7 +103,7 @@ def find_block_stereo(ctx, block: BlockHandle) -> np.ndarray:
     got = frames(ctx)
     seen = {}
     for cam in CAMERAS:
-        b = nearest(wood_blobs(got[cam]), block.seen[cam], MATCH_RADIUS)
+        b = find_again(wood_blobs(got[cam]), block.seen[cam])
         if b is None:
             raise ModuleFailure("find-block-stereo", f"block {block.index} is not seen in the {cam} camera "
                                                      "where get-three-blocks saw it")

@@ -15,7 +15,7 @@ import numpy as np
 from somass.modules.single.views import white
 from somass.modules.stereo.design import CAMERAS, FAMILY, MIN_TIP_AREA, WHITE_LEVEL
 from somass.modules.stereo.devices import frames, motor_arm
-from somass.modules.stereo.seeing import nearest, white_blobs
+from somass.modules.stereo.seeing import nearest, spread, white_blobs, white_mask
 from somass.modules.stereo.views import CameraTips, StereoHand
 from somass.registry import ModuleFailure, behaviour, param
 from somass.vision.blobs import find_blobs
@@ -28,9 +28,9 @@ TRACK_RADIUS = 120.0
 MERGED = 4.0
 
 
-def _pair(blobs) -> CameraTips:
+def _pair(blobs, mask) -> CameraTips:
     a, b = sorted(blobs[:2], key=lambda t: t.centroid[0])
-    return CameraTips(tuple(a.centroid), tuple(b.centroid))
+    return CameraTips(tuple(a.centroid), tuple(b.centroid), spread(mask, a), spread(mask, b))
 
 
 @behaviour(
@@ -69,7 +69,7 @@ def find_hand_stereo(ctx) -> StereoHand:
                 near.append(b)
         if len(near) < 2:
             raise ModuleFailure("find-hand-stereo", f"found {len(near)} fingertip(s) in the {cam} camera, expected 2")
-        tips[cam] = _pair(near)
+        tips[cam] = _pair(near, white_mask(opened[cam]))
     return StereoHand(tips)
 
 
@@ -105,5 +105,5 @@ def locate_hand_stereo(ctx, hand: StereoHand, expect=None) -> StereoHand:
             one = a or b
             tips[cam] = CameraTips(tuple(one.centroid), tuple(one.centroid))
         else:
-            tips[cam] = _pair([a, b])
+            tips[cam] = _pair([a, b], white_mask(got[cam]))
     return StereoHand(tips)

@@ -38,6 +38,12 @@ from somass.modules.stereo.views import Calibration
 #: pixels: a move that shifted the hand's image less than this does not correct J (a pixel of centroid noise
 #: or the backlash would be taken for the map)
 MIN_UPDATE_PX = 10.0
+#: A move whose image change differs from J's prediction by more than this share of the prediction does not
+#: correct J: no map that served the last move is that wrong; what the move showed is something else (a large
+#: rotation's landing error, §5.6, a tip tracked wrongly, a knocked camera).  On stereo-cell seed 2 an update
+#: from such a move turned J's m2 column round (x_R -17 px/° where the truth was +5) and the servo
+#: settled 20 mm off the block.
+MAX_SURPRISE = 0.5
 #: Domingo's rule (§5.7): no element changes by more than this share between adjacent grid nodes
 SMOOTHNESS = 0.10
 
@@ -82,6 +88,7 @@ class Broyden:
 
     name: str = "broyden"
     min_update_px: float = MIN_UPDATE_PX
+    max_surprise: float = MAX_SURPRISE
 
     @property
     def calibrates(self) -> bool:
@@ -91,7 +98,11 @@ class Broyden:
         return cal
 
     def seen(self, cal: Calibration, move, change) -> Calibration:
-        if float(np.linalg.norm(np.asarray(change, dtype=float)[:3])) <= self.min_update_px:
+        c = np.asarray(change, dtype=float)
+        if float(np.linalg.norm(c[:3])) <= self.min_update_px:
+            return cal
+        want = cal.full @ np.asarray(move, dtype=float)
+        if float(np.linalg.norm((c - want)[:3])) > self.max_surprise * float(np.linalg.norm(want[:3])):
             return cal
         return updated(cal, move, change)
 

@@ -35,10 +35,27 @@ def wood_blobs(bgr: np.ndarray) -> list[Blob]:
     return sorted(find_blobs(wood_mask(bgr), min_area=MIN_BLOCK_AREA), key=lambda b: b.centroid[0])
 
 
+def white_mask(bgr: np.ndarray) -> np.ndarray:
+    """The white paint of a colour frame (uint8 0/1)."""
+    return (white(bgr) > WHITE_LEVEL).astype(np.uint8)
+
+
 def white_blobs(bgr: np.ndarray) -> list[Blob]:
     """The white blobs (fingertips) of a colour frame, largest first."""
     w = white(bgr)
     return find_blobs((w > WHITE_LEVEL).astype(np.uint8), w, min_area=MIN_TIP_AREA)
+
+
+def spread(mask: np.ndarray, blob: Blob) -> float:
+    """The sd (pixels) of the rows of *blob*'s pixels in *mask*: its apparent height, to sub-pixel.
+
+    Two fingertips are the same size, so the ratio of their spreads is the inverse ratio of their distances
+    from the camera (:meth:`~somass.modules.stereo.views.CameraTips.mid` uses it).
+    """
+    x, y, w, h = blob.bbox
+    sub = mask[y:y + h, x:x + w]
+    rows = np.nonzero(sub)[0]
+    return float(np.std(rows)) if len(rows) > 1 else 1.0
 
 
 def nearest(blobs: list[Blob], at, within: float) -> Blob | None:

@@ -21,15 +21,28 @@ Pixel = tuple[float, float]
 
 @dataclass(frozen=True)
 class CameraTips:
-    """The two fingertips in one camera, left and right by image x (pixels)."""
+    """The two fingertips in one camera, left and right by image x (pixels), and their apparent sizes."""
 
     left: Pixel
     right: Pixel
+    left_size: float = 1.0      #: the left tip's apparent size (any unit; only the ratio counts)
+    right_size: float = 1.0
 
     @property
     def mid(self) -> np.ndarray:
-        """The image of the tool point: midway between the fingertips (§5.3.2)."""
-        return 0.5 * (np.asarray(self.left) + np.asarray(self.right))
+        """The image of the tool point: the point midway between the fingertips (§5.3.2), seen in perspective.
+
+        The image of the midpoint of two points at depths Z1, Z2 is not the midpoint of their images but
+        (u1 Z1 + u2 Z2) / (Z1 + Z2): with the hand across both views, one tip is some 30 mm nearer each
+        camera than the other, and the plain midpoint is 0.8 px off, opposite ways in the two cameras (a
+        millimetre of depth in p; stereo cell seeds 0-4).  The tips are the same size, so their apparent
+        sizes s are as 1/Z: u = (u1 s2 + u2 s1) / (s1 + s2).
+        """
+        s1, s2 = float(self.left_size), float(self.right_size)
+        a, b = np.asarray(self.left, dtype=float), np.asarray(self.right, dtype=float)
+        if s1 <= 0.0 or s2 <= 0.0:
+            return 0.5 * (a + b)
+        return (a * s2 + b * s1) / (s1 + s2)
 
     @property
     def vector(self) -> np.ndarray:
