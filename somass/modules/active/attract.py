@@ -1,0 +1,165 @@
+"""Putting the held block above the other by the shape attractor: ``hand-move-above-approximate`` and ``-precise`` (thesis §6.6, §8.6, appendix A).
+
+"We use the block on the table as the goal to attract the block in the
+hand.  The translation vectors from both cameras are used to control the
+movement of the hand to put one block above the other.  The height ... is
+controlled separately ... because the translation vectors calculated are
+actually for transferring one block into the other rather than above it"
+(§6.6).  In each camera the shape attractor (§8.6,
+:func:`somass.vision.attractor.attract`) gives the translation t that takes
+the held block's outline onto the table block's; x = (t_x,L, t_x,R, t_y,L)
+as chapter 5's point, v = J⁻¹ x, and the hand moves by v without its m3
+part: what is left after taking out "into" is "above".
+
+Perspective (§6.6): "when the camera head ... zooms in and looks down, the
+image projection becomes subject to perspective distortion ... vertical lines
+will verge to a vanishing point.  Therefore the vertical alignment must be
+compensated by a factor ... extracted from the self-calibration matrix
+(z-axis calibration)".  J's third column is the image of a vertical motion
+of the hand here, lean and all; solving with it takes out exactly the part
+of t that is vertical.  With ``perspective`` off, the vertical is taken to
+be the image vertical (an orthographic camera, the thesis's general
+assumption): J's z column is replaced by a pure y_L motion, and whatever
+x-lean the vertical has is left in the horizontal move.
+
+``hand-move-above-precise`` is the same with the vertical edges only: "in
+the left camera, the right vertical edges are used, and vice versa for the
+right camera" (§6.6); the fingers hide part of the held block's outline, its
+side edges stay clear.  Seen from the side, only the x of each camera says
+anything horizontal, so (t_x,L, t_x,R) is solved through J's 2×2 horizontal
+block.  Both stop when the next move would shift the image less than
+:data:`STOP_PX` (appendix A: "until no movement").
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from somass.modules.active.design import CAMERAS, FAMILY, LEFT, RIGHT
+from somass.modules.active.seeing import Shape, side_edges
+from somass.modules.active.state import BlockServo
+from somass.modules.stereo.calibrate import updated
+from somass.registry import ModuleFailure, behaviour, param
+from somass.vision.attractor import attract
+
+STOP_PX = 1.2           #: pixels: a step whose predicted image motion is smaller is "no movement" (the attractor
+#: on outlines a pixel or two across is noisier than chapter 5's centroids: 0.6 px left seed 3 dithering)
+MAX_MOVES = 12          #: either servo gives up after this many moves
+MIN_UPDATE_PX = 8.0     #: pixels: a move that showed less than this does not correct J (noise, backlash)
+MIN_GAIN = 0.25         #: the least share of J⁻¹'s step a move takes once steps stop closing in
+MAX_STEP_PX = 120.0     #: pixels: a step J⁻¹ asks for beyond this is cut to it (J is linear only nearby)
+#: The side whose vertical edges each camera aligns on (§6.6: the left camera the right edges, and vice versa).
+SIDES = {LEFT: "right", RIGHT: "left"}
+
+
+def translation(held: Shape, table: Shape) -> tuple[float, float]:
+    """The shape attractor's translation of the held block's outline onto the table block's, at its centroid."""
+    return attract(held.segments(), table.segments()).displacement(held.centroid)
+
+
+def edge_translation(held: Shape, table: Shape, side: str) -> float:
+    """The x translation that brings the held block's vertical edges on *side* onto the table block's."""
+    he, te = side_edges(held, side), side_edges(table, side)
+    if not he or not te:
+        who = "held" if not he else "table"
+        raise ValueError(f"no vertical edge on the {side} of the {who} block")
+    mob = np.array([(*a, *b) for a, b in he], dtype=float)
+    tgt = np.array([(*a, *b) for a, b in te], dtype=float)
+    mid = tuple(0.5 * (mob[0, :2] + mob[0, 2:]))
+    return attract(mob, tgt, oriented=False).displacement(mid)[0]
+
+
+def horizontal(J: np.ndarray, x: np.ndarray, perspective: bool = True) -> np.ndarray:
+    """v = J⁻¹ x without its vertical (m3) part; *perspective* False takes the vertical as the image vertical."""
+    A = np.array(J, dtype=float)
+    if not perspective:
+        A[:, 2] = (0.0, 0.0, A[2, 2])
+    v = np.linalg.solve(A, np.asarray(x, dtype=float))
+    v[2] = 0.0
+    return v
+
+
+def _servo(ctx, module: str, servo: BlockServo, step) -> int:
+    """Look, *step* (the motor move the look asks for, or None when there is nothing to see), move; repeat."""
+    if servo.cal is None:
+        raise ModuleFailure(module, "no J for this view (calibrate-with-block first)")
+    expect = None
+    gain, last = 1.0, None
+    made, before = None, None
+    shift = float("inf")
+    for moves in range(MAX_MOVES + 1):
+        servo = ctx.call("track-blocks", servo, expect)
+        now = servo.image()
+        if made is not None and float(np.linalg.norm((now - before)[:3])) > MIN_UPDATE_PX:
+            servo.cal = updated(servo.cal, made, now - before)       # what the move really did (§9.2)
+        v = step(servo)
+        seen = servo.cal.full @ v
+        shift = float(np.linalg.norm(seen[:3]))
+        if shift < STOP_PX:
+            return moves
+        if moves == MAX_MOVES:
+            break
+        if last is not None and shift > 0.7 * last:
+            gain = max(MIN_GAIN, 0.5 * gain)     # not closing in: backlash or a J made elsewhere
+        last = shift
+        v = v * gain
+        if shift * gain > MAX_STEP_PX:
+            v *= MAX_STEP_PX / (shift * gain)
+        before, made = now, v.copy()
+        ctx.call("hand-move-motors", float(v[0]), float(v[1]), 0.0)
+        ctx.call("hand-rotate", -float(v[0] + v[1]))       # keep the block's yaw (the wrist turns with the arm)
+        expect = servo.cal.full @ v
+        servo.moves += 1
+    raise ModuleFailure(module, f"the servo did not converge in {MAX_MOVES} moves (still {shift:.1f} px to go)")
+
+
+@behaviour(
+    "hand-move-above-approximate",
+    objective="Move the held block above the block on the table: the shape attractor's translation of one "
+              "outline onto the other in each camera, v = J⁻¹ x without the vertical, until no movement.",
+    params=(param("servo", "value", doc="BlockServo with J for this view"),
+            param("perspective", "value", doc="compensate the tilt of the vertical by J's z column (default True)")),
+    assumptions=("J was made in this view (calibrate-with-block)", "the two blocks are seen apart in both cameras",
+                 "the hand's vertical axis is within about ±10° of vertical (§7.4)"),
+    uses=("track-blocks", "hand-move-motors", "hand-rotate"),
+    failures=("no J for this view", "the servo does not converge"),
+    requires=("J-valid", "part-in-hand"),
+    knows=("threshold: no movement is a step under a pixel",), senses=("stereo-cameras",),
+    coupling=("closed-loop", "each move (look and move)", "the next move would shift the image under a pixel"),
+    section="§6.6, §8.6, appendix A", family=FAMILY, level="ground",
+    returns="the moves made",
+)
+def hand_move_above_approximate(ctx, servo: BlockServo, perspective=True) -> int:
+    def step(s: BlockServo) -> np.ndarray:
+        t = {c: translation(s.held[c].shape, s.table[c].shape) for c in CAMERAS}
+        x = np.array([t[LEFT][0], t[RIGHT][0], t[LEFT][1]])
+        return horizontal(s.cal.J, x, bool(perspective))
+    return _servo(ctx, "hand-move-above-approximate", servo, step)
+
+
+@behaviour(
+    "hand-move-above-precise",
+    objective="Move the held block precisely above the other by their vertical edges only (the right edges "
+              "in the left camera, the left edges in the right), until no movement.",
+    params=(param("servo", "value", doc="BlockServo with J for this view"),),
+    assumptions=("the view is from the side, the vertical edges seen clearly (view-gap)",
+                 "the blocks are already nearly above one another (hand-move-above-approximate)", "J is valid"),
+    uses=("track-blocks", "hand-move-motors", "hand-rotate"),
+    failures=("no vertical edge on the chosen side of a block", "no J for this view",
+              "the servo does not converge"),
+    requires=("J-valid", "part-in-hand"),
+    knows=("threshold: no movement is a step under a pixel",), senses=("stereo-cameras",),
+    coupling=("closed-loop", "each move (look and move)", "the next move would shift the image under a pixel"),
+    section="§6.6, appendix A", family=FAMILY, level="ground",
+    returns="the moves made",
+)
+def hand_move_above_precise(ctx, servo: BlockServo) -> int:
+    def step(s: BlockServo) -> np.ndarray:
+        try:
+            tx = [edge_translation(s.held[c].shape, s.table[c].shape, SIDES[c]) for c in CAMERAS]
+        except ValueError as exc:
+            raise ModuleFailure("hand-move-above-precise", str(exc)) from None
+        A = s.cal.full[:2, :2]
+        v = np.zeros(3)
+        v[:2] = np.linalg.solve(A, np.array(tx))
+        return v
+    return _servo(ctx, "hand-move-above-precise", servo, step)

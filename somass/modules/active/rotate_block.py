@@ -1,0 +1,150 @@
+"""``hand-with-block-rotate-to-parallel``: turn the held block until it lies parallel to the one below (thesis §6.6, figure 6-6).
+
+"The two bottom edges are used in rotating a block in the hand to align it
+with the block on the table.  Only one camera is needed because the task
+has only 1 degree of freedom.  We choose the camera that can see the view
+of the bottom edges most clearly.  The choice is based on the length of the
+edge and its slope" (§6.6).
+
+Comparing the image slopes alone would be wrong by as much as the two blocks'
+views differ: the held block is higher, nearer the camera's height, so its
+edges are foreshortened less, and equal slopes are not equal yaws (at 30°
+down and 8 cm above, some 10°).  So each block's two visible bottom edges,
+which are the images of two perpendicular horizontal directions, are
+rectified by that block's own foreshortening: for an affine view of the
+horizontal plane, (a, b) ↦ (a, k·b), the two edges e₁, e₂ satisfy
+|e₁ × e₂| / (|e₁|² + |e₂|²) = k / (1 + k²), which gives k (≤ 1) and then the
+block's yaw in the camera's horizontal frame, modulo 90° (a cube).  Where a
+block shows only one bottom edge (a face square to the camera) the other
+block's k is used.  The wrist's sense against the camera's (which way a turn
+shows) is learnt from the first turn; each look corrects what is left.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from somass.modules.active.design import CAMERAS, FAMILY, MIN_EDGE
+from somass.modules.active.seeing import Shape, bottom_pair
+from somass.modules.active.state import BlockServo
+from somass.registry import ModuleFailure, behaviour, param
+
+PARALLEL_TOL = 1.5       #: degrees (rectified): parallel enough (the thesis's stacking is good to a few degrees)
+MAX_TURNS = 6            #: turns before the module gives up
+FIRST_TURN_LIMIT = 30.0  #: degrees: the first turn, made before the wrist's sense is known, is at most this
+#: A bottom edge shorter than this share of the block's longer one is foreshortened too far to rectify by.
+SHORT_SHARE = 0.25
+
+
+def _wrap90(a: float) -> float:
+    """*a* degrees reduced to (-45, 45]: a cube's faces repeat every 90°."""
+    return -((-a + 45.0) % 90.0 - 45.0)
+
+
+def _line(e) -> np.ndarray:
+    d = np.asarray(e[1], float) - np.asarray(e[0], float)
+    return -d if d[0] < 0 else d
+
+
+def foreshortening(e1: np.ndarray, e2: np.ndarray) -> float:
+    """k of the affine view (a, b) ↦ (a, k·b) in which *e1* and *e2* are images of perpendicular equal lengths."""
+    cross = abs(float(e1[0] * e2[1] - e1[1] * e2[0]))
+    r = cross / max(float(e1 @ e1 + e2 @ e2), 1e-9)
+    r = min(r, 0.5)
+    if r < 1e-6:
+        return 0.0
+    return (1.0 - math.sqrt(max(0.0, 1.0 - 4.0 * r * r))) / (2.0 * r)
+
+
+def rectified_yaw(shape: Shape, k_default: float | None = None) -> tuple[float, float]:
+    """(yaw modulo 90° in the camera's horizontal frame, k) of a cube from its bottom edges (degrees).
+
+    Raises ValueError when the shape shows no usable bottom edge, or one and no *k_default* to rectify it by.
+    """
+    edges = [e for e in bottom_pair(shape) if float(np.hypot(*(e[1] - e[0]))) >= 2.0 * MIN_EDGE]
+    if not edges:
+        raise ValueError("no bottom edge seen")
+    lines = [_line(e) for e in edges]
+    e1 = lines[0]
+    e2 = lines[1] if len(lines) > 1 and np.hypot(*lines[1]) >= SHORT_SHARE * np.hypot(*e1) else None
+    if e2 is not None:
+        k = foreshortening(e1, e2)
+    elif k_default is not None:
+        k = k_default
+    else:
+        raise ValueError("only one bottom edge seen")
+    k = max(k, 0.05)
+    yaws = [math.degrees(math.atan2(-e[1] / k, e[0])) for e in ([e1, e2] if e2 is not None else [e1])]
+    # circular mean modulo 90°
+    c = sum(math.cos(math.radians(4 * y)) for y in yaws)
+    s = sum(math.sin(math.radians(4 * y)) for y in yaws)
+    return _wrap90(math.degrees(math.atan2(s, c)) / 4.0), k
+
+
+def misalignment(held: Shape, table: Shape) -> float:
+    """Degrees (modulo 90, rectified) the held block is turned from the table block; ValueError if unseen."""
+    yt, kt = rectified_yaw(table)
+    yh, _ = rectified_yaw(held, kt)
+    return _wrap90(yt - yh)
+
+
+def _clearest(servo: BlockServo) -> str:
+    """The camera that sees the table block's bottom edges most clearly: the longer of its two shorter edges."""
+    def score(cam: str) -> float:
+        ls = [float(np.hypot(*(e[1] - e[0]))) for e in bottom_pair(servo.table[cam].shape)]
+        return min(ls[:2]) if len(ls) >= 2 else 0.0
+    return max(CAMERAS, key=score)
+
+
+@behaviour(
+    "hand-with-block-rotate-to-parallel",
+    objective="Rotate the hand until the block in it is parallel to the block on the table: the two blocks' "
+              "bottom edges, rectified, on the camera that sees them best.",
+    params=(param("servo", "value", doc="BlockServo (the two blocks tracked)"),),
+    assumptions=("the held block is above the other, both seen apart from above (view-closeup, head-vertical)",
+                 "the wrist turns the held block about the vertical", "the blocks are cubes"),
+    uses=("track-blocks", "hand-rotate"),
+    failures=("no bottom edge of a block seen", "the turn does not show", "not parallel after 6 turns"),
+    requires=("part-in-hand",),
+    knows=("threshold: parallel within 1.5°",), senses=("camera",),
+    coupling=("closed-loop", "each turn (look and turn)", "the bottom edges are parallel"),
+    section="§6.6, figure 6-6, appendix A", family=FAMILY, level="ground",
+    returns="the rotation made in all (degrees)",
+)
+def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
+    arm = ctx.hand()
+    servo = ctx.call("track-blocks", servo, None)
+    cam = _clearest(servo)
+    sense = 1.0           # image yaw per wrist degree: learnt from the first turn
+    total = 0.0
+    d = 0.0
+    for turn in range(MAX_TURNS + 1):
+        try:
+            d = misalignment(servo.held[cam].shape, servo.table[cam].shape)
+        except ValueError as exc:
+            raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
+        if abs(d) < PARALLEL_TOL:
+            return total
+        if turn == MAX_TURNS:
+            break
+        a = d / sense
+        if turn == 0:
+            a = max(-FIRST_TURN_LIMIT, min(FIRST_TURN_LIMIT, a))
+        ctx.call("hand-rotate", a)
+        arm.wait()
+        servo.rotations += 1
+        total += a
+        servo = ctx.call("track-blocks", servo, None)
+        try:
+            d_after = misalignment(servo.held[cam].shape, servo.table[cam].shape)
+        except ValueError as exc:
+            raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
+        if turn == 0:
+            seen = _wrap90(d - d_after)
+            if abs(seen) < 0.2 * abs(a):
+                raise ModuleFailure("hand-with-block-rotate-to-parallel", f"a turn of {a:.0f}° showed "
+                                                                           f"{seen:.1f}° in the {cam} camera")
+            sense = math.copysign(1.0, seen / a)
+    raise ModuleFailure("hand-with-block-rotate-to-parallel", f"not parallel after {MAX_TURNS} turns "
+                                                               f"({d:.1f}° in the {cam} camera)")
