@@ -9,14 +9,13 @@ cube's (figure 4-15's hidden edge).  The hand's size comes from the cell.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from somass.modules.single import servo as sv
 from somass.modules.single.design import FAMILY, H, NEAR
 from somass.modules.single.feel import STEP_IN, feel_across
 from somass.modules.single.pictures import rig
+from somass.modules.single.servoing import probe_along
 from somass.modules.single.tracking import settle_tips
 from somass.modules.single.views import PartView, ReachResult, Servo
 from somass.registry import ModuleFailure, behaviour, param
@@ -27,7 +26,7 @@ MIN_ELEVATION = 12.0    #: degrees: a camera lower than this sees the approach p
 #: it (set with the colourless-pixel tracking, commit c99bb19).
 MIN_ROUGH_SIN = 0.25
 FEEL_IN = 10.0          #: mm further in before feeling across the face, so the fingers are well on it
-TINY = 1e-9             #: guards the elevation's ratio against a degenerate T
+PROBE = 20.0            #: mm along the line of sight the hand moves (and back) to check a low elevation
 
 
 @behaviour(
@@ -59,7 +58,7 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
     edge, chose = _choose_edge(view, servo, yaw)
     a = edge.midpoint - down                       # the approach point: h above the edge's midpoint
     servo.first_moves = ctx.call("hand-move-above", a, servo)
-    elevation = _elevation(servo, yaw)
+    elevation = _elevation(ctx, servo, yaw)
     ctx.call("hand-rotate-to-parallel", edge, servo)
     _to_near_point(ctx, servo, edge)
     # The servo put the centre of the fingertips' *visible* faces over the edge's midpoint; the tool
@@ -125,14 +124,18 @@ def _choose_edge(view: PartView, servo: Servo, yaw: float):
     return edge, chose
 
 
-def _elevation(servo: Servo, yaw: float) -> float:
+def _elevation(ctx, servo: Servo, yaw: float) -> float:
     """The camera's elevation (degrees) from the refined T: the foreshortening of the hand's x against its y.
 
-    Fails when the camera is so low that the approach plane is seen edge-on (§4.4.3, §4.7).
+    Fails when the camera is so low that the approach plane is seen edge-on (§4.4.3, §4.7), but only once T
+    has seen a move along the line of sight: the servo's moves may all have gone across it, leaving T's
+    x column the descent's rough guess (on the reach cell it read 20° for a camera 30° down, seed 0's b7, and
+    the issue's failure 'about 10° down' was on that cell, whose camera looks 27-31° down).
     """
-    ax0, ay0 = sv.hand_axes(yaw)
-    sin_el = min(1.0, float(np.linalg.norm(servo.T @ ax0)) / max(float(np.linalg.norm(servo.T @ ay0)), TINY))
-    elevation = math.degrees(math.asin(sin_el))
+    elevation = sv.plane_elevation(servo.T, yaw)
+    if elevation < MIN_ELEVATION:
+        probe_along(ctx, servo, PROBE * sv.hand_axes(yaw)[0])
+        elevation = sv.plane_elevation(servo.T, yaw)
     if elevation < MIN_ELEVATION:
         raise ModuleFailure("hand-approach", f"the camera is near the horizontal (about {elevation:.0f}° down): "
                                              "the approach plane is seen edge-on (§4.7)")
