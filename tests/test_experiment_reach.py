@@ -19,11 +19,13 @@ def test_json_last_line_holds_the_summary_and_csv_the_table(tmp_path):
     summary = json.loads(lines[-1])
     assert KEYS <= set(summary)
     assert summary["n"] == 2 and summary["failures"] == 0
-    # two trials are a smoke test, not the accuracy figure (that is -n 100, docs/reach.md): one trial's yaw
-    # can be 9° off (the ell seen 26° down, seed 3's second trial, once head-find-view re-aims the camera;
-    # the -n 100 series' worst before that was 8.7°), so the mean of two is held under 5 mm and 10°
-    assert summary["mean_position_error_mm"] < 5.0 and summary["mean_orientation_error_deg"] < 10.0
+    # two trials are a smoke test, not the accuracy figure (that is -n 100, docs/reach.md); each is held to
+    # 3 mm and 3°, above the thesis's mean + sd (2.10 + 0.91 mm, 2.02 + 1.41°).  Seed 3's second trial (the ell
+    # 26° down, 12° off head-on) was 8.9° off while the chord past a gentle bend in its outline was taken
+    # for its edge and the fingertips were turned parallel to it 40 mm above it (perspective); now 1.2°.
+    assert summary["mean_position_error_mm"] < 3.0 and summary["mean_orientation_error_deg"] < 3.0
     rows = list(csv.DictReader(out.open()))
+    assert all(float(r["error_mm"]) < 3.0 and abs(float(r["dr"])) < 3.0 for r in rows), rows
     assert [r["part"] for r in rows] == ["b1", "b2"]
     assert all(float(r["distance"]) >= 540 and float(r["distance"]) <= 600 for r in rows)
 

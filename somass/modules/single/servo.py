@@ -87,6 +87,18 @@ def update(T: np.ndarray, m: np.ndarray, observed: np.ndarray) -> np.ndarray:
     return T + np.outer(np.asarray(observed, dtype=float) - T @ m, m) / mm
 
 
+def plane_elevation(T: np.ndarray, yaw_deg: float) -> float:
+    """The camera's elevation (degrees) that T says: the foreshortening of the hand's x axis (along the line
+    of sight, the hand facing the camera) against its y axis (across it), §4.4.3.
+
+    Only as good as T is along the hand's x: a servo whose moves all went across the line of sight leaves
+    that column as the first estimate, whose elevation the descent gave only roughly.
+    """
+    ax, ay = hand_axes(yaw_deg)
+    sin_el = min(1.0, float(np.linalg.norm(T @ ax)) / max(float(np.linalg.norm(T @ ay)), NO_MOVE))
+    return math.degrees(math.asin(sin_el))
+
+
 def plane_direction(T: np.ndarray, image_vector: np.ndarray) -> np.ndarray:
     """The approach-plane direction (unit, base frame) whose image runs along *image_vector*."""
     d = np.linalg.solve(T, np.asarray(image_vector, dtype=float))

@@ -39,6 +39,18 @@ ROTATE_DAMPING = 0.8    #: the share of the measured misalignment each turn corr
 MAX_ROTATIONS = 8       #: hand-rotate-to-parallel gives up after this many turns
 
 
+def probe_along(ctx, servo: Servo, m: np.ndarray) -> None:
+    """A known move *m* (mm, approach plane) and back, tracked; T learns from both (equation 4.4).
+
+    How a module checks what T says along a direction its servo moves did not explore (the line of sight,
+    when the part lay across it): it moves there and looks, as the servo does (self-calibration, §4.2).
+    """
+    for step in (np.asarray(m, float), -np.asarray(m, float)):
+        before = servo.tips.mid
+        ctx.call("hand-move-track", (float(step[0]), float(step[1]), 0.0), servo)
+        servo.T = sv.update(servo.T, step, servo.tips.mid - before)
+
+
 @behaviour(
     "hand-move-above",
     objective="Servo the hand in the approach plane until the midpoint of its fingertips is at dest in the image: "

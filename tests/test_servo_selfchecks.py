@@ -1,0 +1,116 @@
+"""The image servo's self-checks, each with its condition set up in the cell (thesis §3.3, §4.4.2, §4.7, §7.2).
+
+A module checks its result against what it senses and recovers, or fails by
+name; it does not pass a wrong answer on.  Each test below builds a cell with
+``sim.reach_setup`` (the part alone on the table, the camera placed as the
+test needs), makes the condition, and shows the check at work.  The truth is
+read only to set the condition up and to score.
+"""
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from sim.reach_setup import trial, truth
+from somass.context import Context
+from somass.data import default_cell
+from somass.modules.single import approach as ap
+from somass.modules.single import servo as sv
+from somass.modules.single.design import SPEED
+from somass.modules.single.reach import reach_run
+from somass.modules.single.tracking import settle_tips
+from somass.modules.single.views import Servo, top_edges
+from somass.registry import ModuleFailure
+from somass.vision.pipeline import analyse
+
+
+def _true_elevation(sc) -> float:
+    """The angle (degrees) between the table and the line from the camera to the hand (scoring only)."""
+    eye = np.asarray(sc.rig.head.truth.position)
+    v = np.asarray(sc.world.hand_pose.position) - eye
+    return math.degrees(math.atan2(-v[2], math.hypot(v[0], v[1])))
+
+
+def _descended(pitch: float):
+    """reach up to hand-approach's first map: the hand h above the part's top, T₁ from the fingertips."""
+    sc, _ = trial(default_cell(), 7, "b4", pitch=(pitch, pitch))
+    ctx = Context(sc.devices)
+    ctx.call("meeting")
+    sc.devices.hand.speed = SPEED
+    ctx.call("head-follow-hand-to", sc.devices.locations["b4.get"])
+    view = ctx.call("find-part")
+    servo = Servo(view.tips)
+    settle_tips(ctx, servo)
+    _, yaw = ap._first_map(ctx, servo, sc.devices.gripper)
+    return sc, ctx, servo, yaw
+
+
+def _blind_along_the_sight(servo: Servo, yaw: float) -> None:
+    """Make T's image of the hand's x axis (the line of sight) a sixth of itself: what T₁ keeps when the
+    descent misreads the view and every servo move then goes across the line of sight."""
+    ax, _ = sv.hand_axes(yaw)
+    servo.T = servo.T - (1.0 - 1.0 / 6.0) * np.outer(servo.T @ ax, ax)
+
+
+def test_a_low_elevation_reading_is_checked_by_a_move_along_the_line_of_sight():
+    """A camera 18° down, T believing 2°: hand-approach moves the hand along the line of sight and back,
+    reads the view again, and carries on (it used to fail 'near the horizontal' on a camera 28° down)."""
+    sc, ctx, servo, yaw = _descended(22.0)
+    _blind_along_the_sight(servo, yaw)
+    assert sv.plane_elevation(servo.T, yaw) < ap.MIN_ELEVATION          # the unchecked reading would fail
+    here = np.asarray(sc.devices.hand.here().position)
+    el = ap._elevation(ctx, servo, yaw)
+    true = _true_elevation(sc)
+    assert abs(el - true) < 4.0, (el, true)
+    assert np.allclose(np.asarray(sc.devices.hand.here().position), here, atol=0.5)   # and back where it was
+
+
+def test_a_camera_truly_near_the_horizontal_still_fails_by_name():
+    """The check does not talk a low camera up: 2° above the hand, after the probe, it is a named failure."""
+    sc, ctx, servo, yaw = _descended(6.0)
+    _blind_along_the_sight(servo, yaw)
+    assert _true_elevation(sc) < ap.MIN_ELEVATION
+    with pytest.raises(ModuleFailure) as exc:
+        ap._elevation(ctx, servo, yaw)
+    assert exc.value.module == "hand-approach" and "near the horizontal" in str(exc.value)
+
+
+def _bent_outline(bend_deg: float):
+    """A part's outline whose top edge (8° in the picture, 45 px) carries on 20 px further turned by
+    *bend_deg*: a neighbouring cube's side almost in line with the top face's edge."""
+    a1, a2 = math.radians(8.0), math.radians(8.0 + bend_deg)
+    p0 = np.array([100.0, 100.0])
+    p1 = p0 + 45.0 * np.array([math.cos(a1), math.sin(a1)])
+    p2 = p1 + 20.0 * np.array([math.cos(a2), math.sin(a2)])
+    pts = np.array([p0, p1, p2, p2 + (-5.0, 100.0), p0 + (-15.0, 100.0)])
+    img = np.zeros((300, 300), np.uint8)
+    cv2.fillPoly(img, [np.round(pts * 16).astype(np.int32)], 200, lineType=cv2.LINE_AA, shift=4)
+    o = analyse(img, window=(20, 50, 250, 220), w=5, a=3.5, min_area=100).objects[0]
+    return o, int(np.argmin(o.corners[:, 1]))
+
+
+@pytest.mark.parametrize("bend", [0.0, 3.0, 4.0])
+def test_a_top_edge_that_bends_gently_is_taken_up_to_the_bend(bend):
+    """The corner filter does not see a 3-4° bend; the chord past it is 1.6° off the face's edge, which a view
+    26° down turns into 5° on the table (reach-accuracy seed 3, trial 1).  The edge follows the boundary
+    next to the corner instead."""
+    o, i = _bent_outline(bend)
+    cube_px = 51.0
+    pair = top_edges(o, i, 0.35 * cube_px, 0.6 * cube_px)
+    assert pair is not None
+    top = min(pair, key=lambda e: abs(sv.line_angle(np.array([1.0, 0.0]), e.vector)))
+    angle = math.degrees(math.atan2(top.vector[1], top.vector[0]))
+    assert abs(angle - 8.0) < 0.6, angle
+
+
+def test_the_ell_seen_low_and_off_head_on_is_reached_square():
+    """The ell 26° down, 12° off head-on (reach-accuracy seed 3, trial 1): the bend in its outline and the
+    perspective between the edge and the fingertips 40 mm above it made reach 8.9° off; rotating parallel
+    again at the near point, next to the edge, and the edge up to its bend bring it within 3°."""
+    sc, pl = trial(default_cell(), 3 * 100003 + 1, "b2")
+    assert pl.pitch < 27.0 and pl.yaw > 10.0
+    r = reach_run(Context(sc.devices), sc.devices.locations["b2.get"])
+    x, y, yaw = truth(sc, "b2")
+    assert abs((yaw - r.yaw + 45.0) % 90.0 - 45.0) < 3.0, (r, (x, y, yaw))
+    assert math.hypot(x - r.x, y - r.y) < 2.0
