@@ -18,7 +18,7 @@ import numpy as np
 
 from somass.modules.stereo.design import CAMERAS, FAMILY
 from somass.modules.stereo.devices import frames
-from somass.modules.stereo.seeing import nearest, wood_blobs
+from somass.modules.stereo.seeing import block_centre, nearest, wood_blobs
 from somass.modules.stereo.views import BlockHandle, point
 from somass.registry import ModuleFailure, behaviour, param
 
@@ -88,14 +88,15 @@ def get_three_blocks_stereo(ctx, b1, b2, b3):
 @behaviour(
     "find-block-stereo",
     objective="Find a block again in both cameras: the wooden blob nearest where its handle saw it (or, a "
-              "little farther, the only one near there); its centroid in each.",
+              "little farther, the only one near there); the image of its centre in each (where its outline's "
+              "diagonals meet, else its centroid).",
     params=(param("block", "value", doc="BlockHandle"),),
     assumptions=("the block has not moved since its handle was made",
                  "the cameras have moved, if at all, less than the blocks lie apart in the images"),
     failures=("the block is not seen in both cameras",),
     knows=("threshold: how far a block may be from its handle in the image",), senses=("stereo-cameras",),
     coupling="perception", section="§5.4, §7.4", family=FAMILY, level="ground",
-    returns="(x_L, x_R, y_L, y_R) of the block's centroid",
+    returns="(x_L, x_R, y_L, y_R) of the block's centre",
 )
 def find_block_stereo(ctx, block: BlockHandle) -> np.ndarray:
     if not isinstance(block, BlockHandle):
@@ -107,5 +108,5 @@ def find_block_stereo(ctx, block: BlockHandle) -> np.ndarray:
         if b is None:
             raise ModuleFailure("find-block-stereo", f"block {block.index} is not seen in the {cam} camera "
                                                      "where get-three-blocks saw it")
-        seen[cam] = b.centroid
+        seen[cam] = block_centre(got[cam], b)
     return point(seen[CAMERAS[0]], seen[CAMERAS[1]])

@@ -90,6 +90,8 @@ def pick_using(ctx, p, jacobian):
     ctx.call("hand-move-above-stereo", p, servo)
     # z from the last look above the block, while both cameras still see the fingertips side by side: the
     # rotation turns the hand about the tool point, so it does not change z, but may turn the tips edge-on
+    # (looking again after the turn was tried: seen turned, the tips put the hand 1.8 mm off on average, against
+    # 1.4 mm with the turns' landing errors left in; stereo-cell seeds 0-7)
     z = float((servo.cal.Jinv @ servo.error[:3])[2])
     ctx.call("hand-rotate-to-parallel-fixed", p, servo)
     if z >= 0.0:

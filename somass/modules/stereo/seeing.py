@@ -76,6 +76,72 @@ def outline(bgr: np.ndarray, blob: Blob) -> np.ndarray:
     return poly + np.array([x, y], dtype=float)
 
 
+#: pixels: the three diagonals of a block's outline must meet within this of one point, and that point lie
+#: within CENTRE_OFF of the centroid, or the outline is not a cube's clean hexagon and the centroid is used
+DIAGONAL_MISS = 2.5
+CENTRE_OFF = 6.0
+
+
+def hexagon(bgr: np.ndarray, blob: Blob) -> np.ndarray | None:
+    """A block's outline as six corners to sub-pixel (each edge a line fitted to its boundary pixels), or None."""
+    x, y, w, h = blob.bbox
+    m = wood_mask(bgr)[y:y + h, x:x + w]
+    contours, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    if not contours:
+        return None
+    c = max(contours, key=cv2.contourArea).reshape(-1, 2).astype(float)
+    poly = cv2.approxPolyDP(c.astype(np.int32).reshape(-1, 1, 2), OUTLINE_EPS, True).reshape(-1, 2).astype(float)
+    if len(poly) != 6:
+        return None
+    at = [int(np.argmin(np.hypot(*(c - v).T))) for v in poly]
+    lines = []
+    n = len(c)
+    for i in range(6):
+        i0, i1 = at[i], at[(i + 1) % 6]
+        idx = np.arange(i0, i1 if i1 > i0 else i1 + n) % n
+        pts = c[idx[2:-2]] if len(idx) > 8 else c[idx]
+        if len(pts) < 2:
+            return None
+        vx, vy, x0, y0 = cv2.fitLine(pts.astype(np.float32), cv2.DIST_L2, 0, 0.01, 0.01).ravel()
+        lines.append((np.array([x0, y0], float), np.array([vx, vy], float)))
+    corners = []
+    for i in range(6):
+        (p, d), (q, e) = lines[i - 1], lines[i]
+        a = np.array([d, -e]).T
+        if abs(float(np.linalg.det(a))) < 1e-6:
+            return None
+        t = np.linalg.solve(a, q - p)
+        corners.append(p + t[0] * d)
+    return np.array(corners) + np.array([x, y], dtype=float)
+
+
+def block_centre(bgr: np.ndarray, blob: Blob) -> tuple[float, float]:
+    """The image of a block's centre: where its outline's three long diagonals meet (else the centroid).
+
+    A cube seen from above and aside has a hexagonal outline whose opposite corners are the ends of the cube's
+    three space diagonals, and those meet at its centre: their images meet at the centre's image, in
+    perspective too.  The silhouette's centroid is off that by up to a pixel, more in one camera than the
+    other, as the block's yaw and place change which faces show (sd 0.55 px in x_R on stereo-cell seeds
+    0-3), which is a millimetre of depth in p.
+    """
+    c = (float(blob.centroid[0]), float(blob.centroid[1]))
+    poly = hexagon(bgr, blob)
+    if poly is None:
+        return c
+    a_rows, b_rows = [], []
+    for i in range(3):
+        p, q = poly[i], poly[i + 3]
+        d = q - p
+        n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9)
+        a_rows.append(n)
+        b_rows.append(float(n @ p))
+    a, b = np.array(a_rows), np.array(b_rows)
+    x, *_ = np.linalg.lstsq(a, b, rcond=None)
+    if float(np.max(np.abs(a @ x - b))) > DIAGONAL_MISS or math.dist(x, c) > CENTRE_OFF:
+        return c
+    return (float(x[0]), float(x[1]))
+
+
 def top_edges(poly: np.ndarray, centroid) -> list[tuple[np.ndarray, np.ndarray]]:
     """The outline's edges that are the top face's far edges: long enough, not vertical, above the centroid."""
     out = []
