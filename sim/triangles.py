@@ -66,7 +66,8 @@ class Triangles:
     def hand_plate(hand_pose: Transform) -> Plate:
         h = BASE / 2.0
         local = ((0.0, -h, -HAND_DROP), (0.0, h, -HAND_DROP), (0.0, 0.0, -HAND_DROP - HEIGHT))
-        return Plate(tuple(tuple(float(v) for v in hand_pose.apply(p)) for p in local), "white", "hand-triangle")
+        pts = [hand_pose.apply(p) for p in local]
+        return Plate(tuple((float(q[0]), float(q[1]), float(q[2])) for q in pts), "white", "hand-triangle")
 
     @staticmethod
     def stem(hand_pose: Transform, top: float) -> Solid:
@@ -114,7 +115,7 @@ def trial(cell, seed: int, lean: float | None = None):
     tip to the table's, vertical positive when the hand's is above.
     """
     sc, tri = build_triangles(cell, seed, lean)
-    cams = [sc.devices.cameras[c] for c in ("left", "right")]
+    cams = [sc.rig.cameras[c] for c in ("left", "right")] if sc.rig is not None else []
 
     def tip_error() -> tuple[float, float, float]:
         d = Triangles.hand_tip(sc.world.hand_pose) - tri.table_tip()

@@ -65,9 +65,9 @@ def coverage(bgr: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """Each pixel's share of white (0..1) in and round the blob *mask*: its grey between the cloth's and the card's."""
     g = grey(bgr).astype(np.float32) if bgr.ndim == 3 else bgr.astype(np.float32)
     inner = cv2.erode(mask, np.ones((3, 3), np.uint8))
-    ring = cv2.dilate(mask, np.ones((7, 7), np.uint8)) & ~cv2.dilate(mask, np.ones((3, 3), np.uint8))
+    ring = (cv2.dilate(mask, np.ones((7, 7), np.uint8)) > 0) & (cv2.dilate(mask, np.ones((3, 3), np.uint8)) == 0)
     fg = float(np.median(g[inner > 0])) if inner.any() else float(g[mask > 0].max())
-    bg = float(np.median(g[ring > 0])) if ring.any() else 0.0
+    bg = float(np.median(g[ring])) if ring.any() else 0.0
     share = np.clip((g - bg) / max(fg - bg, 1.0), 0.0, 1.0)
     near = cv2.dilate(mask, np.ones((3, 3), np.uint8)) > 0
     return np.where(near, share, 0.0)
