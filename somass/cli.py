@@ -847,6 +847,48 @@ def stereo_triangles_cmd(n: int, seed: int, cell: str, as_json: bool, output: st
     raise SystemExit(EXIT_OK if not report.summary()["failures"] else EXIT_FAILED)
 
 
+def _active_trials(cell: str, seed: int):
+    """The trial factory of chapter 6's stacking test: the composition root builds each trial's cell."""
+    from sim.active_score import trial
+    from somass.experiments.stack_two_blocks import ActiveSetup
+
+    def make(i: int) -> ActiveSetup:
+        t = trial(cell, seed + i)
+        return ActiveSetup(t.devices, t.occluded, t.releases, t.score)
+    return make
+
+
+@experiment_group.command("stack-two-blocks")
+@click.option("-n", "n", type=click.IntRange(min=1), default=10, show_default=True, help="Number of stacks.")
+@click.option("--seed", type=int, default=1000, show_default=True,
+              help="The first stack's seed; stack i has seed SEED+i (1000 on: seeds nobody tuned on).")
+@click.option("--cell", "cell", default="active", show_default=True, help="The cell file or bundled cell name.")
+@click.option("--view-gap", "view_gap", type=click.Choice(["tilt", "edges"]), default="tilt", show_default=True,
+              help="The side view for mating: the thesis's (tilt) or §7.5's (the gap edges parallel).")
+@click.option("--json", "as_json", is_flag=True, help="Print the stacks as JSON; the last line is the summary.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
+def stack_two_blocks_cmd(n: int, seed: int, cell: str, view_gap: str, as_json: bool, output: str | None) -> None:
+    """The stacking test of chapter 6 (thesis §6.9): stacking error and gap before release from the truth,
+    moves per goal, occluded starts resolved, the feedback rates, beside the thesis's figures."""
+    from somass.atomic import OutputError, check_parent
+    from somass.experiments import stack_two_blocks as st
+
+    if output is not None:
+        try:
+            check_parent(output)
+        except OutputError as exc:
+            _fail_output(exc)
+    make = _active_trials(str(_data_path("cell", cell)), seed)
+
+    def progress(items):
+        with click.progressbar(items, label="stacks of two", file=sys.stderr) as bar:
+            yield from bar
+
+    report = st.run(n, make, seed=seed, view_gap=view_gap, progress=progress)
+    _emit_experiment(st, report, output, as_json)
+    raise SystemExit(EXIT_OK if report.summary()["verified"] == n else EXIT_FAILED)
+
+
 @experiment_group.command("vision-assembly")
 @click.option("--plans", "n_plans", type=click.IntRange(min=1, max=8), default=6, show_default=True,
               help="How many figures: the chair, then the other bundled ones by name (the thesis ran 6 plans).")
