@@ -95,6 +95,7 @@ def _servo(ctx, module: str, servo: BlockServo, step) -> int:
         seen = servo.cal.full @ v
         shift = float(np.linalg.norm(seen[:3]))
         if shift < STOP_PX:
+            servo.goals.append((module, moves))
             return moves
         if moves == MAX_MOVES:
             break

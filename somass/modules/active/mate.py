@@ -108,6 +108,7 @@ def mate_blocks(ctx, servo: BlockServo, gap=GAP_PX) -> float:
     depth = OVERSHOOT * max(first, 1.0) / max(per_unit, 1e-6) + 1.0
     speed = arm.speed
     arm.speed = SLOW
+    t0, f0 = ctx.cell.clock.now, servo.window_frames
     try:
         motors.wait()
         motors.move_motors(0.0, 0.0, -depth)              # start, and sense while it moves (§6.7)
@@ -146,3 +147,5 @@ def mate_blocks(ctx, servo: BlockServo, gap=GAP_PX) -> float:
                                            f"when the hand stopped)")
     finally:
         arm.speed = speed
+        servo.mate_frames += servo.window_frames - f0
+        servo.mate_time += ctx.cell.clock.now - t0

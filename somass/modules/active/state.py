@@ -29,6 +29,10 @@ class BlockServo:
     frames: int = 0                  #: full frames looked at
     window_frames: int = 0           #: window grabs (mate-blocks' 40 × 40)
     refinds: int = 0                 #: a target found again by a full-frame search (§3.6.1)
+    #: (module, moves) of each servo to a goal (hand-move-above-approximate, -precise): §6.9's "3-4 moves"
+    goals: list[tuple[str, int]] = field(default_factory=list)
+    mate_frames: int = 0             #: window grabs mate-blocks made while the hand came down
+    mate_time: float = 0.0           #: simulated seconds mate-blocks watched the gap
     log: list[str] = field(default_factory=list)
 
     def image(self) -> np.ndarray:

@@ -1,0 +1,229 @@
+"""The stacking test of chapter 6 (thesis §6.9): stack two blocks with the moving stereo head.
+
+"The average linear speed of the hand and the head is 16 mm/s.  The slow
+speed of the hand in mating blocks is 3 mm/s.  The average sampling rate of
+the visual feedback ranges from 8 Hz, with a window 200×318 pixels, to 12.5
+Hz, with a window 40×40 pixels whilst mating blocks ... The number of
+iterations of the hand movement to reach a specified goal is 3-4 moves.  The
+accuracy in stacking the blocks is 1-2 mm.  When mating the blocks, the
+final gap is less than 1 mm before the hand releases the block" (§6.9).
+
+This file is the experiment's logic: each trial runs ``stack-two-blocks``'s
+sequence (so it can count what each step did) on a cell the caller (the
+composition root, ``somass/cli.py``) builds, and reads the truth only through
+the callbacks it is handed (``sim.active_score``): the gap when the fingers
+opened, the stack's offset and yaw, whether a camera saw the blocks merged.
+``view_gap`` chooses ``view-gap`` (the thesis's tilt) or ``view-gap-edges``
+(§7.5's alternative).  The feedback rates are simulated time per grab,
+measured through the clock: a full frame and a 40 × 40 window, and the rate
+``mate-blocks`` actually looked at while the hand came down (it looks less
+often while the gap is wide).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Iterable
+
+import numpy as np
+
+from somass.context import Context
+from somass.devices import Cell
+from somass.registry import ModuleFailure, Ref
+
+#: The thesis's figures (§6.9).
+THESIS = {"position_error_mm": "1-2", "gap_mm": "< 1", "moves": "3-4", "hz_full": 8.0, "hz_window": 12.5,
+          "window_full": "200x318", "window_small": "40x40"}
+
+#: mm the head rises round the blocks before align-blocks (stack-two-blocks' head-vertical(y))
+RISE = 120.0
+#: the module view-gap is done by, per --view-gap
+VIEW_GAP = {"tilt": "view-gap", "edges": "view-gap-edges"}
+#: pixels: the small window of the feedback-rate measurement (§6.9)
+WINDOW = 40
+
+
+@dataclass(frozen=True)
+class ActiveSetup:
+    """One trial as the factory builds it: devices and truth callbacks (scoring only)."""
+
+    devices: Cell
+    occluded: Callable[[], tuple[str, ...]]   #: the cameras that see the blocks merged now
+    releases: Callable[[], list]              #: sim.active_score.Release each time the fingers opened on a block
+    score: Callable[[], Any]                  #: sim.active_score.StackScore of the stack now
+
+
+@dataclass(frozen=True)
+class ActiveTrial:
+    index: int
+    verified: bool
+    failure: str | None
+    failed_module: str | None
+    position_error: float | None      #: mm, the top block's centre from the bottom one's
+    orientation_error: float | None   #: degrees modulo 90
+    gap: float | None                 #: mm between the blocks when the fingers opened
+    goals: tuple[tuple[str, int], ...] = ()
+    pick_moves: int | None = None
+    occluded: tuple[str, ...] = ()    #: cameras that saw the blocks merged at the start
+    resolved: bool | None = None      #: none saw them merged after view-separate (None: not occluded)
+    head_moves: dict[str, int] = field(default_factory=dict)
+    hz_full: float | None = None
+    hz_window: float | None = None
+    hz_mating: float | None = None
+    sim_s: float = 0.0
+    wall_s: float = 0.0
+    cpu_s: float = 0.0
+
+
+@dataclass
+class ActiveReport:
+    trials: list[ActiveTrial] = field(default_factory=list)
+    seed: int = 0
+    view_gap: str = "tilt"
+
+    def summary(self) -> dict[str, Any]:
+        done = [t for t in self.trials if t.position_error is not None]
+        pos = [t.position_error for t in done]
+        yaw = [t.orientation_error for t in done]
+        gaps = [t.gap for t in self.trials if t.gap is not None]
+        moves = [m for t in self.trials for _, m in t.goals]
+        occ = [t for t in self.trials if t.occluded]
+
+        def r(v):
+            return round(float(v), 3) if v is not None else None
+
+        def mean(xs):
+            xs = [x for x in xs if x is not None]
+            return r(np.mean(xs)) if xs else None
+        return {"n": len(self.trials), "failures": sum(1 for t in self.trials if t.failure),
+                "verified": sum(1 for t in self.trials if t.verified),
+                "mean_position_error_mm": mean(pos), "max_position_error_mm": r(max(pos)) if pos else None,
+                "mean_orientation_error_deg": mean(yaw),
+                "max_gap_mm": r(max(gaps)) if gaps else None, "mean_gap_mm": mean(gaps),
+                "mean_moves": mean(moves),
+                "occluded_starts": len(occ), "occluded_resolved": sum(1 for t in occ if t.resolved),
+                "hz_full": mean(t.hz_full for t in self.trials), "hz_window": mean(t.hz_window for t in self.trials),
+                "hz_mating": mean(t.hz_mating for t in self.trials),
+                "mean_sim_s": mean(t.sim_s for t in self.trials), "mean_wall_s": mean(t.wall_s for t in self.trials),
+                "mean_cpu_s": mean(t.cpu_s for t in self.trials),
+                "view_gap": self.view_gap, "seed": self.seed}
+
+
+def rates(devices: Cell, camera: str = "right") -> tuple[float, float]:
+    """(full frames, 40 × 40 windows) per simulated second of one camera, through the clock."""
+    cam, clock = devices.cameras[camera], devices.clock
+    out = []
+    for window in (None, (0, 0, WINDOW, WINDOW)):
+        t0 = clock.now
+        cam.grab(window=window, colour=True)
+        dt = clock.now - t0
+        out.append(1.0 / dt if dt > 0 else float("inf"))
+    return out[0], out[1]
+
+
+def run_one(i: int, setup: ActiveSetup, view_gap: str = "tilt") -> ActiveTrial:
+    """One stack: stack-two-blocks' sequence, each step's counts kept, scored from the truth."""
+    if view_gap not in VIEW_GAP:
+        raise ValueError(f"view_gap must be one of {', '.join(VIEW_GAP)}, not {view_gap!r}")
+    ctx = Context(setup.devices)
+    clock = setup.devices.clock
+    t0, c0, s0 = time.perf_counter(), time.process_time(), clock.now
+    occluded = setup.occluded()
+    resolved: bool | None = None
+    failure = failed = None
+    goals: list[tuple[str, int]] = []
+    pick_moves = None
+    head: dict[str, int] = {}
+    hz_mating = None
+    try:
+        head["view-separate"] = ctx.call("view-separate")
+        if occluded:
+            resolved = not setup.occluded()
+        head["view-facing"] = ctx.call("view-facing")
+        box: dict[str, Any] = {}
+        ctx.call("choose-block", Ref("b", lambda: box["b"], lambda v: box.__setitem__("b", v)))
+        pick_moves = ctx.call("pick", box["b"]).moves
+        head["view-closeup"] = ctx.call("view-closeup")
+        ctx.call("head-vertical", RISE)
+        align = ctx.call("align-blocks")
+        goals += align.goals
+        head[VIEW_GAP[view_gap]] = ctx.call(VIEW_GAP[view_gap])
+        put = ctx.call("hand-put-block-down")
+        goals += put.goals
+        if put.mate_time > 0:
+            hz_mating = put.mate_frames / put.mate_time
+    except ModuleFailure as exc:
+        failure, failed = str(exc), exc.module
+        if occluded and resolved is None and failed == "view-separate":
+            resolved = False
+    wall, cpu, sim_s = time.perf_counter() - t0, time.process_time() - c0, clock.now - s0
+    rel = setup.releases()
+    gap = rel[-1].gap if rel else None
+    s = setup.score()
+    placed = rel and failure is None
+    hz_full, hz_window = rates(setup.devices)
+    return ActiveTrial(i, bool(placed and s.verified), failure, failed,
+                       s.offset if placed else None, s.yaw if placed else None, gap, tuple(goals), pick_moves,
+                       tuple(occluded), resolved, head, hz_full, hz_window, hz_mating, sim_s, wall, cpu)
+
+
+def run(n: int, make: Callable[[int], ActiveSetup], seed: int = 0, view_gap: str = "tilt",
+        progress: Callable[[Iterable[int]], Iterable[int]] = lambda it: it) -> ActiveReport:
+    rep = ActiveReport(seed=seed, view_gap=view_gap)
+    for i in progress(range(n)):
+        rep.trials.append(run_one(i, make(i), view_gap))
+    return rep
+
+
+def rows(rep: ActiveReport) -> list[dict[str, Any]]:
+    def r(v, k=3):
+        return round(float(v), k) if v is not None else None
+    return [{"trial": t.index, "seed": rep.seed + t.index, "verified": t.verified, "failure": t.failure,
+             "position_error_mm": r(t.position_error), "orientation_error_deg": r(t.orientation_error),
+             "gap_mm": r(t.gap), "goals": [list(g) for g in t.goals], "pick_moves": t.pick_moves,
+             "occluded": list(t.occluded), "resolved": t.resolved, "head_moves": t.head_moves,
+             "hz_mating": r(t.hz_mating, 1), "sim_s": r(t.sim_s, 1), "wall_s": r(t.wall_s, 1),
+             "cpu_s": r(t.cpu_s, 1)} for t in rep.trials]
+
+
+def csv_text(rep: ActiveReport) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    keys = ["trial", "seed", "verified", "position_error_mm", "orientation_error_deg", "gap_mm", "pick_moves",
+            "occluded", "resolved", "hz_mating", "sim_s", "wall_s", "cpu_s", "failure"]
+    w.writerow(keys + ["goals"])
+    for row in rows(rep):
+        w.writerow([";".join(row[k]) if k == "occluded" else row[k] for k in keys]
+                   + [" ".join(f"{g}:{m}" for g, m in row["goals"])])
+    return buf.getvalue()
+
+
+def table(rep: ActiveReport) -> str:
+    s = rep.summary()
+
+    def f(v, unit="", k=2):
+        return "?" if v is None else f"{v:.{k}f}{unit}"
+    lines = [f"stack-two-blocks: {s['n']} stacks from seed {s['seed']}, view-gap {s['view_gap']}",
+             "",
+             f"{'':34}{'somass':>18}  {'thesis (§6.9)':>16}",
+             f"{'stacks verified':34}{s['verified']:>11} of {s['n']:<4}  {'':>16}",
+             f"{'stacking error, mean (max)':34}{f(s['mean_position_error_mm'], ' mm'):>10} "
+             f"({f(s['max_position_error_mm'])}){'1-2 mm':>13}",
+             f"{'orientation error, mean':34}{f(s['mean_orientation_error_deg'], '°'):>18}  {'':>16}",
+             f"{'gap before release, max':34}{f(s['max_gap_mm'], ' mm'):>18}  {'< 1 mm':>16}",
+             f"{'moves per goal, mean':34}{f(s['mean_moves'], '', 1):>18}  {'3-4':>16}",
+             f"{'occluded starts resolved':34}{s['occluded_resolved']:>11} of {s['occluded_starts']:<4}  {'':>16}",
+             f"{'feedback, full 512x512 frame':34}{f(s['hz_full'], ' Hz', 1):>18}  {'8 Hz (200x318)':>16}",
+             f"{'feedback, 40x40 window':34}{f(s['hz_window'], ' Hz', 1):>18}  {'12.5 Hz':>16}",
+             f"{'  mate-blocks looked at':34}{f(s['hz_mating'], ' Hz', 1):>18}  {'':>16}",
+             f"{'time per stack: sim, wall, cpu':34}{f(s['mean_sim_s'], ' s', 0):>6} "
+             f"{f(s['mean_wall_s'], ' s', 1):>6} {f(s['mean_cpu_s'], ' s', 1):>5}",
+             ""]
+    for t in rep.trials:
+        if t.failure:
+            lines.append(f"seed {rep.seed + t.index}: {t.failure}")
+    lines.append("The rates are simulated time per grab (the frame grabber's period and a window's share of it), "
+                 "not computing time.")
+    return "\n".join(lines)
