@@ -32,6 +32,13 @@ FOOTPRINT_CACHE = 64
 #: Pusher height ranges whose contact levels are remembered before that cache is emptied.
 LEVELS_CACHE = 1024
 
+# pymunk's body setters, called directly: ``body.position = v`` goes through pymunk's typing
+# mixin's ``__setattr__`` first (two Python frames that do nothing else), every physics step.
+_SET_POSITION = vars(pymunk.Body)["position"].fset
+_SET_ANGLE = vars(pymunk.Body)["angle"].fset
+_SET_VELOCITY = vars(pymunk.Body)["velocity"].fset
+_SET_SPIN = vars(pymunk.Body)["angular_velocity"].fset
+
 
 @dataclass
 class _Pusher:
@@ -90,6 +97,7 @@ class Pushers:
     _fcache: dict
     _lcache: dict
     _close: list[str]
+    _targets: tuple | None
     jaw_moving: bool   # a property of the jaw (sim.jaw)
 
     def _init_pushers(self) -> None:
@@ -97,6 +105,7 @@ class Pushers:
         self._fcache = {}
         self._lcache: dict[tuple[float, float, float], int] = {}
         self._close = []
+        self._targets = None            # (hand pose, jaw width, edge down, targets) last computed
         self.speed_hint = 0.0           # mm/s the hand may move at (the arm sets it)
         self.edge_down = False
         hg = self.hand_geometry
@@ -149,7 +158,22 @@ class Pushers:
         return [(tx + cy * u - sy * v, ty + sy * u + cy * v, tz + lo, tz + hi, w, t) for (u, v, lo, hi, w, t) in cached]
 
     def _pusher_targets(self) -> list[tuple[_Pusher, float, float, float, float, float, bool]]:
-        """Where the hand puts each pusher now: (pusher, x, y, angle, lo, hi, in use)."""
+        """Where the hand puts each pusher now: (pusher, x, y, angle, lo, hi, in use).
+
+        Remembered for the hand's pose (the object: the arm makes a new one
+        whenever it moves the hand), the jaw's width and the edge: the world
+        asks once whether contact is possible and once more to drive the
+        pushers before the hand moves again.
+        """
+        key = (self.hand_pose, self.jaw_width, self.edge_down)
+        last = self._targets
+        if last is not None and last[0] is key[0] and last[1] == key[1] and last[2] == key[2]:
+            return last[3]
+        out = self._compute_targets()
+        self._targets = (*key, out)        # holding the pose keeps its identity from being reused
+        return out
+
+    def _compute_targets(self) -> list[tuple[_Pusher, float, float, float, float, float, bool]]:
         ph = self.physics
         yaw = math.radians(self.hand_pose.yaw)
         out = []
@@ -216,17 +240,17 @@ class Pushers:
         if p.active:
             self._awake.update(p.close)
             self._moved.update(p.close)
-            b.velocity = ((x - px) / dt, (y - py) / dt)
-            b.angular_velocity = da / dt
+            _SET_VELOCITY(b, ((x - px) / dt, (y - py) / dt))
+            _SET_SPIN(b, da / dt)
             p.placed = None
         else:
             if p.placed is None or (px, py) != (x, y):
-                b.position = (x, y)
+                _SET_POSITION(b, (x, y))
             if p.placed is None or pa != ang:
-                b.angle = ang
+                _SET_ANGLE(b, ang)
             if p.placed is None:
-                b.velocity = (0.0, 0.0)
-                b.angular_velocity = 0.0
+                _SET_VELOCITY(b, (0.0, 0.0))
+                _SET_SPIN(b, 0.0)
             p.placed = (x, y, ang)
         return p.active
 

@@ -35,6 +35,20 @@ NEAR_PUSHED = 5.0
 TIP_REACH = 8.0
 
 
+def _footprint(p: Part, centre: np.ndarray) -> np.ndarray:
+    """``p.footprint(i)`` for the cube whose centre ``p.cube_centres()[i]`` is *centre*, in the same operations.
+
+    The descent asks for it cube after cube, every few physics steps; taking
+    the centres the caller already has saves computing all of them again per cube.
+    """
+    cx, cy, _ = centre
+    h = p.cube / 2.0
+    c, s = math.cos(math.radians(p.yaw)), math.sin(math.radians(p.yaw))
+    corners = np.array([[-h, -h], [h, -h], [h, h], [-h, h]])
+    r = np.array([[c, -s], [s, c]])
+    return corners @ r.T + np.array([cx, cy])
+
+
 def _overlaps(a: np.ndarray, b: np.ndarray) -> bool:
     area, _ = cv2.intersectConvexConvex(a.astype(np.float32), b.astype(np.float32))
     return area > 1e-3
@@ -162,7 +176,7 @@ class Settling:
                 top = cs[i, 2] + o.cube / 2.0
                 if top > lo + TIP_REACH or lo - top > best:
                     continue
-                if _overlaps(hull, o.footprint(i)):
+                if _overlaps(hull, _footprint(o, cs[i])):
                     best = min(best, lo - top)
         for srf in self.surfaces[1:]:
             if srf.outline is not None and srf.top <= lo + TIP_REACH and _overlaps(hull, srf.outline):

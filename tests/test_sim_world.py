@@ -249,3 +249,30 @@ def test_score_counts_cells_errors_and_verdict():
     s2 = score(w2, t)
     assert not s2.verified and not s2.parts["b"].in_place and s2.parts["a"].in_place
     assert any("wrong cells" in r for r in s2.reasons)
+
+
+# --- speed helpers that must give the same bits as what they replace ------------------------
+@pytest.mark.parametrize("yaw, cells", [(0.0, ((0, 0, 0),)), (37.5, ((0, 0, 0), (1, 0, 0), (1, 1, 1))),
+                                        (-120.25, ((0, 0, 0), (0, 1, 0), (-1, 1, 2)))])
+def test_the_descents_cube_footprint_is_the_parts_own_to_the_bit(yaw, cells):
+    from sim.settle import _footprint
+
+    p = Part("p", "L", 30.0, cells, 123.4, -56.7, 15.0, yaw=yaw)
+    centres = p.cube_centres()
+    for i in range(len(cells)):
+        assert np.array_equal(_footprint(p, centres[i]), p.footprint(i))
+
+
+def test_the_pushers_targets_are_remembered_only_for_the_same_hand_pose_jaw_and_edge():
+    w = World({})
+    first = w._pusher_targets()
+    assert w._pusher_targets() is first                         # same pose object, jaw and edge: remembered
+    w.hand_pose = Transform.xyz_rz(0.0, 300.0, 300.0, 0.0)     # an equal pose, a new object: computed again
+    again = w._pusher_targets()
+    assert again is not first and again == first
+    w.jaw_width = 20.0
+    narrower = w._pusher_targets()
+    assert narrower != again                                    # the fingers moved in
+    assert narrower == w._compute_targets()
+    w.edge_down = True
+    assert w._pusher_targets() == w._compute_targets() != narrower
