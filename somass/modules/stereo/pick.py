@@ -29,6 +29,7 @@ import math
 from somass.modules.stereo.calibrate import STEPS
 from somass.modules.stereo.design import CAMERAS, FAMILY
 from somass.modules.stereo.jacobian import Broyden, JacobianStrategy
+from somass.modules.stereo.servo import SETTLE_FIRST, SETTLE_LAST
 from somass.modules.stereo.devices import motor_arm
 from somass.modules.stereo.views import BlockHandle, StereoServo
 from somass.registry import ModuleFailure, behaviour, param
@@ -84,9 +85,10 @@ def pick_using(ctx, p, jacobian):
         if cal.lean(cam) > LEAN_LIMIT:
             raise ModuleFailure("pick", f"the hand's vertical axis leans {cal.lean(cam):.0f}° from the vertical in "
                                         f"the {cam} camera (at most {LEAN_LIMIT:g}° for move-above-then-down-half)")
-    servo = StereoServo(hand, cal, jacobian, calibration_moves=made)
-    ctx.call("hand-move-above-stereo", p, servo)
+    servo = StereoServo(hand, cal, jacobian, calibration_moves=made, settle=SETTLE_FIRST)
+    ctx.call("hand-move-above-stereo", p, servo)       # a halving and another hand-move-above follow: loosely
     down = ctx.call("hand-move-down-half-stereo", p, servo)
+    servo.settle = SETTLE_LAST
     ctx.call("hand-move-above-stereo", p, servo)
     # z from the last look above the block, while both cameras still see the fingertips side by side: the
     # rotation turns the hand about the tool point, so it does not change z, but may turn the tips edge-on

@@ -9,7 +9,8 @@ horizontal and vertical motions holds (§7.4: within about ±10°).
 
 "Until no movement" is read as the listing has it: the move is made, and the
 loop ends when the move it made was small.  Small is against the distance
-still to go: a share (:data:`SETTLE_SHARE`) of the image error's length,
+still to go: a share (``servo.settle``: :data:`SETTLE_FIRST` for the
+first hand-move-above-stereo of a pick, :data:`SETTLE_LAST` for the last) of the image error's length,
 which is mostly the height still between hand and block.  Above the block at
 the start that tolerance is loose (a halving and a second hand-move-above
 follow); after the halving it is half as wide; and the last move made is
@@ -34,9 +35,12 @@ from somass.modules.stereo.views import BlockHandle, StereoServo
 from somass.registry import ModuleFailure, behaviour, param
 
 STOP_PX = 0.6          #: pixels: a step whose predicted image motion is smaller is not made at all
-#: the share of the image error's length a move may be and still count as "no movement" (after it is made);
-#: chosen on seeds 0-19 of the stereo cell (1 mm of hand motion is about 1.3 px here)
-SETTLE_SHARE = 0.06
+#: the share of the image error's length a move may be and still count as "no movement" (after it is made),
+#: for the hand-move-above-stereo a halving and another hand-move-above-stereo follow (``servo.settle``), and
+#: for the last one, whose residual goes into the grasp.  Chosen on stereo-cell seeds 0-7 (1 mm of hand motion
+#: is about 1.3 px): the last at 0.06 left grasps 1.43 mm off (mean) in 5.7 moves, at 0.03 1.19 mm in 6.8
+SETTLE_FIRST = 0.06
+SETTLE_LAST = 0.03
 MAX_MOVES = 16         #: hand-move-above-stereo gives up after this many moves
 MIN_GAIN = 0.25        #: the least share of J⁻¹'s step a move takes once steps stop closing in
 #: A servo step is cut to this share of the image error's length when J⁻¹ asks for more than the
@@ -101,7 +105,7 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
         ctx.call("hand-move-motors", float(v[0]), float(v[1]), 0.0)
         expect = servo.cal.full @ v
         servo.moves += 1
-        if shift * gain < SETTLE_SHARE * float(np.linalg.norm(x[:3])):
+        if shift * gain < servo.settle * float(np.linalg.norm(x[:3])):
             # no movement: the move just made was within the tolerance of the distance still to go (the next
             # module finds the hand again; J says the move left the height, m3 of J⁻¹ x, as it was)
             servo.error = x - expect

@@ -133,6 +133,8 @@ class StereoServo:
     moves: int = 0                 #: servo moves (hand-move-above-stereo and the halvings)
     calibration_moves: int = 0     #: calibrate's moves in this pick (0 with stored matrices)
     rotations: int = 0
+    #: hand-move-above-stereo's "no movement": a move under this share of the image error (``servo.SETTLE_*``)
+    settle: float = 0.03
     #: the last image error (x_L, x_R, y_L, y_R) hand-move-above-stereo saw, block minus hand
     error: np.ndarray | None = None
     log: list[str] = field(default_factory=list)
