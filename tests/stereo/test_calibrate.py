@@ -90,9 +90,10 @@ def fake_ctx(F):
 
 def hand_at(ctx):
     from somass.modules.stereo.find_hand import _pair
-    from somass.modules.stereo.seeing import white_blobs
+    from somass.modules.stereo.seeing import white_blobs, white_mask
     from somass.modules.stereo.views import StereoHand
-    return StereoHand({c: _pair(white_blobs(ctx.camera(c).grab(colour=True))) for c in ("left", "right")})
+    frames = {c: ctx.camera(c).grab(colour=True) for c in ("left", "right")}
+    return StereoHand({c: _pair(white_blobs(f), white_mask(f)) for c, f in frames.items()})
 
 
 #: Maps whose products with the calibration steps (2°, 2°, 12 mm) are whole pixels, so the squares land exactly.

@@ -100,3 +100,46 @@ def test_bad_fault_specs_name_the_field(spec, message):
     with pytest.raises(FaultError, match=None) as e:
         parse(spec)
     assert message in str(e.value) and spec in str(e.value)
+
+
+# --- chapter 5's fixed cameras: a knocked stand (sim.faults.FixedCameraBump) ----------------------------------
+
+
+def _stereo_bump(seed: int, spec: str = "camera-bump:2,10"):
+    from sim.cell import build
+    from sim.faults import apply, parse
+    from somass.data import lookup
+
+    sc = build(str(lookup("cell", "stereo")), seed)
+    before = {n: m.lens for n, m in sc.rig.mounts.items()}
+    (actor,) = apply(sc, [parse(spec)], seed)
+    return sc, before, actor
+
+
+def test_a_fixed_camera_is_knocked_at_a_seeded_time_and_stays_knocked():
+    import numpy as np
+
+    from sim.faults import FIXED_BUMP_WINDOW_S
+
+    sc, before, bump = _stereo_bump(1000)
+    lo, hi = FIXED_BUMP_WINDOW_S
+    assert lo <= bump.at <= hi and bump.name in ("left", "right")
+    sc.world.advance(bump.at - 0.5)
+    assert all(sc.rig.mounts[n].lens is before[n] for n in before)          # not yet
+    sc.world.advance(1.0)
+    hit, other = sc.rig.mounts[bump.name].lens, "right" if bump.name == "left" else "left"
+    assert sc.rig.mounts[other].lens is before[other]                         # one camera only
+    a, b = before[bump.name].pose.matrix, hit.pose.matrix
+    turn = np.degrees(np.arccos(np.clip((np.trace(a[:3, :3].T @ b[:3, :3]) - 1.0) / 2.0, -1.0, 1.0)))
+    assert abs(turn - 2.0) < 1e-6 and abs(np.linalg.norm(b[:3, 3] - a[:3, 3]) - 10.0) < 1e-6
+    sc.world.advance(5.0)
+    assert sc.rig.mounts[bump.name].lens is hit                               # it stays
+    assert sc.devices.cameras[bump.name].grab() is not None
+
+
+def test_the_same_seed_knocks_the_same_camera_the_same_way_and_at_given_times():
+    _, _, a = _stereo_bump(1003)
+    _, _, b = _stereo_bump(1003)
+    assert (a.name, a.at, a.axis, a.offset) == (b.name, b.at, b.axis, b.offset)
+    _, _, c = _stereo_bump(1003, "camera-bump:1,0@12.5")
+    assert c.at == 12.5 and c.degrees == 1.0
