@@ -35,6 +35,8 @@ import cv2
 import numpy as np
 
 from sim.camera import NEAR, PinholeCamera
+from sim.depth_order import repair as repair_order
+from sim.outline import MIN_SHARE, fill, inset
 from sim.plate import Plate, draw as draw_plates
 
 #: Albedo of each material, BGR 0–255 (what a face squarely facing the lamp at
@@ -144,6 +146,10 @@ class Sensor:
     grain: float = 16.0
     weave: float = 1.2
     tone: float = 0.12
+    #: close-range fidelity: every face drawn no bigger than it is (``sim.outline``: anti-aliased filling
+    #: spreads edges 0.7 px outwards) and never before a face it may hide (``sim.depth_order``: the
+    #: face-centre order fails for a small box in front of a big face); false keeps the bits of older runs
+    exact: bool = False
 
 
 class Renderer:
@@ -469,10 +475,18 @@ class Renderer:
                 vi, vf = vi[keep], vf[keep]
         d = fc[vi, vf] - cpos
         order = np.argsort(-np.einsum("ik,ik->i", d, d), kind="stable")
+        if self.sensor.exact:                    # a small box in front of a big face (sim.depth_order)
+            order = repair_order(order, vi, vf, corners, rot, ctr, half, cpos, uv, _FACES)
         vi, vf = vi[order], vf[order]
         polys = uv[vi[:, None], _FACES[vf]]                                                 # m,4,2
         seen = _inside(polys, ww, hh)
-        vi, vf, polys = vi[seen], vf[seen], np.rint(polys[seen] * _ONE).astype(np.int32)
+        polys, seen = polys[seen], np.nonzero(seen)[0]
+        shares = None
+        if self.sensor.exact:                    # faces no bigger than they are (sim.outline)
+            polys, shares = inset(polys)
+            keep = shares >= MIN_SHARE
+            polys, seen, shares = polys[keep], seen[keep], shares[keep]
+        vi, vf, polys = vi[seen], vf[seen], np.rint(polys * _ONE).astype(np.int32)
         if len(vi) == 0:
             return None
         self.faces_drawn = len(vi)
@@ -480,19 +494,20 @@ class Renderer:
         albedo = (_ALBEDO_GREY if ch == 1 else _ALBEDO_BGR)[mat[vi]]
         cols = (albedo * (light * tone[vi])[:, None]).tolist()
         woods = is_wood[vi]
+        sh = shares.tolist() if shares is not None else [1.0] * len(vi)    # a thin face's share (sim.outline)
         if not woods.any():
-            for poly, col in zip(polys, cols):
-                cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+            for poly, col, a in zip(polys, cols, sh):
+                fill(img, poly, col, a, _SHIFT)
             return None
         first = int(np.argmax(woods))
         wp = polys[woods]
         lo = np.maximum(wp.min(axis=(0, 1)) // (1 << _SHIFT) - 1, 0)
         hi = np.minimum(wp.max(axis=(0, 1)) // (1 << _SHIFT) + 2, (ww, hh))
-        for poly, col in zip(polys[:first], cols[:first]):
-            cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+        for poly, col, a in zip(polys[:first], cols[:first], sh[:first]):
+            fill(img, poly, col, a, _SHIFT)
         flags = np.where(woods, 255, 0).tolist()
-        for poly, col, flag in zip(polys[first:], cols[first:], flags[first:]):
-            cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+        for poly, col, flag, a in zip(polys[first:], cols[first:], flags[first:], sh[first:]):
+            fill(img, poly, col, a, _SHIFT)
             cv2.fillConvexPoly(mask, poly, flag, cv2.LINE_8, _SHIFT)
         if (hi <= lo).any():
             return None
