@@ -59,7 +59,7 @@ def snake(shape) -> list[tuple[int, int, int]]:
               "kinematics, find the hand, calibrate (§5.7).",
     params=(param("lo", "transform", "in", "the grid's lowest corner (x, y, z; the yaw the hand keeps)"),
             param("hi", "transform", "in", "the grid's highest corner"),
-            param("grid", "value", "out", "the stored matrices (JacobianGrid)")),
+            param("grid", "handle", "out", "the stored matrices (a JacobianGrid handle)")),
     assumptions=("the hand is seen by both cameras at every node", "the cameras do not move afterwards (§9.2)",
                  "the arm's kinematics takes the hand to within a few mm of each node"),
     uses=("hand-move-to-place", "find-hand-stereo", "locate-hand-stereo", "calibrate"),

@@ -34,6 +34,7 @@ import numpy as np
 
 from somass.modules.stereo.calibrate import updated
 from somass.modules.stereo.views import Calibration
+from somass.registry import Handle
 
 #: pixels: a move that shifted the hand's image less than this does not correct J (a pixel of centroid noise
 #: or the backlash would be taken for the map)
@@ -108,7 +109,7 @@ class Broyden:
 
 
 @dataclass(frozen=True, eq=False)
-class JacobianGrid:
+class JacobianGrid(Handle):
     """Domingo's store (§5.7): J (4×3, ``Calibration.full``) at each node of a regular grid.
 
     ``axes`` are the grid's x, y, z coordinates (mm, as the arm's controller

@@ -67,6 +67,7 @@ def calibration_moves(cal) -> int:
             param("jacobian", "value", "in", "the J strategy (somass.modules.stereo.jacobian): Once, Broyden, Grid")),
     uses=("find-hand-stereo", "calibrate", "hand-move-above-stereo", "hand-move-down-half-stereo",
           "hand-rotate-to-parallel-fixed", "hand-move-motors", "open-fingers", "close-fingers"),
+    level="ground",
     **_SPEC,
 )
 def pick_using(ctx, p, jacobian):
