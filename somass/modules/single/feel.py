@@ -6,8 +6,11 @@ its z axis stops on whatever the closed fingers meet (force limited, docs/archit
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from somass.modules.single import servo as sv
 from somass.modules.single.design import FAMILY, PROBE_CLEAR, PROBE_STEP
 from somass.modules.single.pictures import rig
 from somass.registry import ModuleFailure, behaviour, param
@@ -27,6 +30,17 @@ EDGE_SEARCH = 8.0
 #: camera's edge was not this face's (a location a cube off is a named failure, not an answer)
 EDGE_REACH = 24.0
 EDGE_RES = 0.5          #: mm: hand-feel-edge halves the interval until it is this short (the gaps are 2 mm)
+#: mm either side of the hand's middle, along its y axis, that hand-feel-parallel feels the far edge: the
+#: closed fingers' footprint (the finger thickness either side, 8 mm) then reaches 14 mm from the middle, on
+#: the grasped cube's 30 mm face
+SIDE = 9.0
+SIDE_SEARCH = 4.0       #: mm either side of the first touch's edge that the second is looked for at first
+SIDE_RES = 0.25         #: mm: each side's edge to this, so the felt direction is good to about 1.2°
+#: degrees: a hand turned less than this from the felt edge is left; more, and it turns by what it felt (the
+#: thesis's reach was within 5.3°, figure 4-14; zpick's single snap squares a part the hand is turned from
+#: about its jaw contact, which moves it along the hand's x: seed 7's zed, 20° off, was put 3.7 mm out)
+PARALLEL_TOL = 3.0
+TURNS = 6               #: hand-feel-parallel turns at most this many times before it fails by name
 
 
 def touch(ctx, top: float) -> float:
@@ -94,7 +108,17 @@ def feel_across(ctx, top: float, across: np.ndarray) -> float | None:
     """With the closed fingers over the top face, step each way along *across* until they come off it.
 
     Returns how far the face's middle is from the start along *across* (mm), or None if the fingers
-    were not on the face to begin with.  The closed fingertips' footprint is the finger thickness either side.
+    were not on the face to begin with.
+    """
+    sides = feel_sides(ctx, top, across)
+    return None if sides is None else 0.5 * (sides[0] + sides[1])
+
+
+def feel_sides(ctx, top: float, across: np.ndarray) -> tuple[float, float] | None:
+    """The top face's two sides along *across* (mm from the start, the − one first), felt as in feel_across.
+
+    The closed fingertips' footprint is the finger thickness either side: they come off the face when the
+    footprint's inner side has passed its side.  None if the fingers were not on the face to begin with.
     """
     hand, gripper, _, _ = rig(ctx)
     tip_length, finger_thickness = ctx.hand_shape.tip_length, ctx.hand_shape.finger_thickness
@@ -117,14 +141,14 @@ def feel_across(ctx, top: float, across: np.ndarray) -> float | None:
                 n += 1
             if n == 0:
                 return None
-            ends.append(sign * ((n - 0.5) * PROBE_STEP + finger_thickness))
+            ends.append(sign * ((n - 0.5) * PROBE_STEP - finger_thickness))
             back = start - np.asarray(hand.here().position[:2])
             ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
             hand.wait()
     finally:
         gripper.open()
         gripper.wait()
-    return 0.5 * (ends[0] + ends[1])
+    return ends[1], ends[0]
 
 
 @behaviour(
@@ -156,17 +180,41 @@ def hand_feel_edge(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -> np
 
     The closed fingertips' footprint is the finger width along the hand's x; they stay on the face while
     the footprint's side towards the camera is inside the edge."""
-    hand, gripper, _, _ = rig(ctx)
-    shape = ctx.hand_shape
+    _, gripper, _, _ = rig(ctx)
     outward = np.asarray(outward, float)
     base = np.asarray(edge, float)
-    level = top + shape.tip_length / 2.0
-    above = level + PROBE_CLEAR
     gripper.close()
     gripper.wait()
+    try:
+        w = crossing(ctx, top, outward, base, "hand-feel-edge")
+    finally:
+        _lift_and_open(ctx, top)
+    return base + w * outward
+
+
+def _lift_and_open(ctx, top: float) -> None:
+    hand, gripper, _, _ = rig(ctx)
+    ctx.call("hand-move", 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
+    hand.wait()
+    gripper.open()
+    gripper.wait()
+
+
+def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str,
+             search: float = EDGE_SEARCH, res: float = EDGE_RES) -> float:
+    """How far beyond *base* along *outward* (mm) the top face's far edge is, felt with the closed fingers.
+
+    Bisection between a touch on the face and one off it, from ±*search* to *res*, looking further a search
+    width at a time up to EDGE_REACH; beyond that the edge the camera saw was not this face's: a named failure of
+    *module*.  The fingers must be closed; they are left above the top.
+    """
+    hand = ctx.hand()
+    shape = ctx.hand_shape
+    level = top + shape.tip_length / 2.0
+    above = level + PROBE_CLEAR
 
     def on(w: float) -> bool:
-        """A touch with the footprint's near side at *w* mm beyond the camera's edge: on the face?"""
+        """A touch with the footprint's near side at *w* mm beyond *base*: on the face?"""
         ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
         hand.wait()
         d = base + (w + shape.finger_width / 2.0) * outward - np.asarray(hand.here().position[:2])
@@ -174,38 +222,139 @@ def hand_feel_edge(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -> np
         hand.wait()
         z = touch(ctx, top)
         if z > level + TOUCH_TOL:
-            raise ModuleFailure("hand-feel-edge", f"touched something {z - level:.0f} mm above the part's top")
+            raise ModuleFailure(module, f"touched something {z - level:.0f} mm above the part's top")
         return z > level - TOUCH_TOL
 
+    lo, hi = -search, search
+    if not on(lo):
+        # the edge is further in than the camera saw: look further in, a search width at a time
+        while True:
+            lo, hi = lo - search, lo
+            if -lo > EDGE_REACH:
+                raise ModuleFailure(module, f"the fingers are not on the top face {EDGE_REACH:.0f} mm "
+                                            "inside the edge the camera saw")
+            if on(lo):
+                break
+    elif on(hi):
+        # the edge is further out than the camera saw (seed 337 of the reach cell): look further out
+        while True:
+            lo, hi = hi, hi + search
+            if hi > EDGE_REACH:
+                raise ModuleFailure(module, f"the fingers are still on the top face {EDGE_REACH:.0f} "
+                                            "mm beyond the edge the camera saw")
+            if not on(hi):
+                break
+    while hi - lo > res:
+        mid = 0.5 * (lo + hi)
+        if on(mid):
+            lo = mid
+        else:
+            hi = mid
+    ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+    hand.wait()
+    return 0.5 * (lo + hi)
+
+
+@behaviour(
+    "hand-feel-parallel",
+    objective="Feel the top face's far edge at two points along it with the closed fingers, and turn the hand "
+              "parallel to it when the camera's edge left it turned; return a point of the edge, felt.",
+    params=(param("top", "value", doc="the height of the part's top face (mm), from the plan's location"),
+            param("outward", "value", doc="unit approach-plane direction away from the camera, across the edge"),
+            param("edge", "value", doc="(x, y) mm: a point of the far edge as the camera saw it")),
+    assumptions=("the hand is empty and above the top face, its x axis roughly across the far edge",
+                 "beyond the far edge nothing is as high as the top face (the grasped cube is the top one, §4.6)",
+                 "the far edge is straight over the footprint's reach either side of the hand's middle"),
+    uses=("hand-move", "hand-rotate"),
+    failures=("the fingers are not on the top face 24 mm inside the edge the camera saw",
+              "the fingers are still on the top face 24 mm beyond the edge the camera saw",
+              "touched something well above the part's top",
+              "the hand is still turned from the edge it feels after 3 turns"),
+    requires=("hand-empty",),
+    knows=("threshold: the hand parallel to the felt edge within 3°", "size: the edge felt 6 mm either side of the middle"),
+    senses=("z-force",), coupling=("closed-loop", "each touch, and each turn", "the felt edge is parallel to the jaws"),
+    section="beyond the thesis: hand-rotate-to-parallel (§4.4.2) checked by touch, §3.3, §7.2",
+    family=FAMILY, level="ground",
+    returns="((x, y) mm: the felt far edge's point on the hand's x axis, degrees the hand turned)",
+)
+def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -> tuple[np.ndarray, float]:
+    """Why: hand-rotate-to-parallel makes the fingertips parallel to the edge the *camera* chose, and
+    reach reports the hand's yaw as the part's.  When that edge was not the top face's far edge (figure
+    4-15's ambiguity near 45° from the camera, or a corner the outline put elsewhere), the hand is turned
+    20-55° from the part and nothing downstream can tell: zget's double snap turns the part a quarter turn
+    when the hand was more than 45° off, so the regrasp takes another cube and zput stops a cube high
+    (default cell seed 1's fork2, 53° off); zpick's single snap moves it along the hand's x (seed 7's zed).
+    The touch can tell: the edge felt at two points along it gives its direction, independently of the
+    camera.  Turn by it and feel again; a hand still turned after TURNS turns is a named failure."""
+    hand, gripper, _, _ = rig(ctx)
+    base = np.asarray(edge, float)
+    sign = 1.0 if float(np.asarray(outward, float) @ sv.hand_axes(hand.here().yaw)[0]) > 0 else -1.0
+    ax, ay = sv.hand_axes(hand.here().yaw)
+    middle = _face_middle(ctx, top, base - 0.5 * ctx.cube * sign * ax, ay)
+    turned, turns = 0.0, 0
+    gripper.close()
+    gripper.wait()
     try:
-        lo, hi = -EDGE_SEARCH, EDGE_SEARCH
-        if not on(lo):
-            # the edge is further in than the camera saw: look further in, a search width at a time
-            while True:
-                lo, hi = lo - EDGE_SEARCH, lo
-                if -lo > EDGE_REACH:
-                    raise ModuleFailure("hand-feel-edge", f"the fingers are not on the top face {EDGE_REACH:.0f} mm "
-                                                          "inside the edge the camera saw")
-                if on(lo):
-                    break
-        elif on(hi):
-            # the edge is further out than the camera saw (seed 337 of the reach cell): look further out
-            while True:
-                lo, hi = hi, hi + EDGE_SEARCH
-                if hi > EDGE_REACH:
-                    raise ModuleFailure("hand-feel-edge", f"the fingers are still on the top face {EDGE_REACH:.0f} "
-                                                          "mm beyond the edge the camera saw")
-                if not on(hi):
-                    break
-        while hi - lo > EDGE_RES:
-            mid = 0.5 * (lo + hi)
-            if on(mid):
-                lo = mid
-            else:
-                hi = mid
+        while True:
+            ax, ay = sv.hand_axes(hand.here().yaw)
+            out = sign * ax
+            # the two touches either side of the face's middle, on the line through the edge point
+            mid = base + float((middle - base) @ ay) * ay
+            w1 = crossing(ctx, top, out, mid + SIDE * ay, "hand-feel-parallel", res=SIDE_RES)
+            w2 = w1 + crossing(ctx, top, out, mid - SIDE * ay + w1 * out, "hand-feel-parallel",
+                               search=SIDE_SEARCH, res=SIDE_RES)
+            felt = mid + 0.5 * (w1 + w2) * out            # the edge's point across from the face's middle
+            angle = math.degrees(math.atan2(-sign * (w1 - w2), 2.0 * SIDE))
+            # the edge's point on the line through the camera's point, across the edge (reach's lateral place)
+            base = felt + float((base - felt) @ ay) * ay
+            if abs(angle) < PARALLEL_TOL:
+                break
+            if turns == TURNS:
+                raise ModuleFailure("hand-feel-parallel", f"the hand is still turned {angle:.0f}° from the edge it "
+                                                          f"feels after {TURNS} turns")
+            ctx.call("hand-rotate", angle)
+            hand.wait()
+            turned, turns = turned + angle, turns + 1
+        if turns:
+            # turned: the camera's point may now be past the face's side (it was on another edge's line), so
+            # the face's sides along the turned hand's y bound where along the edge the part is
+            ax, ay = sv.hand_axes(hand.here().yaw)
+            base = _within_face(ctx, top, base, sign * ax, ay)
     finally:
-        ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
-        hand.wait()
-        gripper.open()
-        gripper.wait()
-    return base + 0.5 * (lo + hi) * outward
+        _lift_and_open(ctx, top)
+    return base, turned
+
+
+def _face_middle(ctx, top: float, inside: np.ndarray, across: np.ndarray) -> np.ndarray:
+    """The top face's middle along *across*, felt with the closed fingers from *inside* (a point half a cube
+    inside the camera's far edge), so that hand-feel-parallel's two touches either side of it stay on the
+    face; *inside* itself if the fingers are not on the face there."""
+    hand = ctx.hand()
+    ctx.call("hand-move", 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
+    hand.wait()
+    d = inside - np.asarray(hand.here().position[:2])
+    ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+    hand.wait()
+    side = feel_across(ctx, top, across)
+    return inside if side is None else inside + side * across
+
+
+def _within_face(ctx, top: float, edge: np.ndarray, out: np.ndarray, across: np.ndarray) -> np.ndarray:
+    """*edge*, a point of the felt far edge, moved along it to within half a cube of the face's sides.
+
+    The sides are felt from half a cube inside the edge; a face one cube across has one place, its middle.
+    """
+    hand = ctx.hand()
+    inside = edge - 0.5 * ctx.cube * out
+    ctx.call("hand-move", 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
+    hand.wait()
+    d = inside - np.asarray(hand.here().position[:2])
+    ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+    hand.wait()
+    sides = feel_sides(ctx, top, across)
+    if sides is None:
+        raise ModuleFailure("hand-feel-parallel", "the fingers are not on the top face half a cube inside the "
+                                                  "edge they felt")
+    lo, hi = sides[0] + 0.5 * ctx.cube, sides[1] - 0.5 * ctx.cube
+    at = min(hi, max(lo, 0.0)) if lo <= hi else 0.5 * (lo + hi)
+    return edge + at * across
