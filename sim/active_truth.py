@@ -12,10 +12,10 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-#: Pixels: outlines this close count as one shape.  Chapter 5's wood segmentation (a 3×3 closing of
-#: anti-aliased outlines) joins them up to about this far apart: measured on seeds 0-297 (every third),
-#: both cameras, every pair under 4.4 px apart was one blob and every pair over 4.5 px two.
-TOUCH = 4.5
+#: Pixels: outlines this close count as one shape.  Chapter 5's wood segmentation (a 3×3 closing) joins
+#: them up to about this far apart in the active cell's exact rendering: measured on seeds 0-297 (every
+#: third), both cameras, every pair up to 2.25 px apart was one blob and every pair from 2.35 px two.
+TOUCH = 2.3
 
 
 def _hull(lens, corners: np.ndarray) -> np.ndarray | None:

@@ -107,7 +107,7 @@ def test_separation_is_zero_where_outlines_overlap_and_grows_apart():
     seps = {cam: separation(c, cam) for cam in ("left", "right")}
     assert all(s > 20.0 for s in seps.values())        # seed 3 starts free: the blocks well apart
     occl = next(s for s in range(50) if len(occluded_cameras(build(CELL, s))) == 2)
-    assert all(separation(build(CELL, occl), cam) < 4.5 for cam in ("left", "right"))
+    assert all(separation(build(CELL, occl), cam) < 2.3 for cam in ("left", "right"))
 
 
 def test_the_software_side_of_the_cell_knows_no_head_pose():
