@@ -86,7 +86,8 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
     for moves in range(MAX_MOVES):
         x = error(ctx, p, servo, expect)
         if made is not None:
-            servo.cal = servo.jacobian.seen(servo.cal, made, servo.hand.image - before)   # what the move did
+            # what the move did, seen against the block (which has not moved): a knocked camera shifts both alike
+            servo.cal = servo.jacobian.seen(servo.cal, made, before - x)
         current(ctx, servo)
         servo.error = x
         v = servo.cal.Jinv @ x[:3]
@@ -101,7 +102,7 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
         v *= gain
         if shift * gain > MAX_STEP_PX:
             v *= MAX_STEP_PX / (shift * gain)
-        before, made = servo.hand.image, v.copy()
+        before, made = x, v.copy()
         ctx.call("hand-move-motors", float(v[0]), float(v[1]), 0.0)
         expect = servo.cal.full @ v
         servo.moves += 1
@@ -128,15 +129,16 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
 )
 def hand_move_down_half_stereo(ctx, p: BlockHandle, servo: StereoServo) -> float:
     current(ctx, servo)
-    v = servo.cal.Jinv @ error(ctx, p, servo)[:3]
+    before = error(ctx, p, servo)
+    v = servo.cal.Jinv @ before[:3]
     if v[2] >= 0.0:
         raise ModuleFailure("hand-move-down-half-stereo", "the block is not below the hand (J⁻¹ says up)")
     dz = 0.5 * float(v[2])
-    before = servo.hand.image
     move = np.array([0.0, 0.0, dz])
     ctx.call("hand-move-motors", *move)
-    servo.hand = ctx.call("locate-hand-stereo", servo.hand, servo.cal.full @ move)
-    # with J updated on the run, what the descent looked like is J's vertical column here, above the block
-    servo.cal = servo.jacobian.seen(servo.cal, move, servo.hand.image - before)
+    after = error(ctx, p, servo, servo.cal.full @ move)
+    # with J updated on the run, what the descent looked like (against the block) is J's vertical column here
+    servo.cal = servo.jacobian.seen(servo.cal, move, before - after)
+    servo.error = after
     servo.moves += 1
     return dz
