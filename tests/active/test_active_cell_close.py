@@ -209,3 +209,34 @@ def test_edges_are_sharp_up_close(seed, gap, side, distance):
         # 10 % to 90 % of the step within two pixels
         inside = np.nonzero((ramp < lo + 0.9 * (hi - lo)) & (ramp > lo + 0.1 * (hi - lo)))[0]
         assert len(inside) <= 2
+
+
+@pytest.mark.parametrize("seed", [3, 8])
+def test_a_block_on_a_block_rides_with_it(seed):
+    """Released onto b1, b2 rests on it; pushed by the fingers, b1 carries b2 along (support friction)."""
+    c, _ = held_over(seed, 1.0)
+    w, arm, grip = c.world, c.devices.hand, c.devices.gripper
+    grip.open()
+    grip.wait()
+    b1, b2 = w.parts["b1"], w.parts["b2"]
+    assert w.held is None and b2.bottom == pytest.approx(b1.top, abs=0.01)
+    rel = np.array([b2.x - b1.x, b2.y - b1.y])
+    assert np.hypot(*rel) < 2.0
+    arm.move(0.0, 0.0, 80.0)
+    arm.wait()
+    start = np.array([b1.x, b1.y])
+    # the closed fingers come down beside b1, at its height, and push it 60 mm along +x at 20 mm/s
+    arm.move_to(Transform.xyz_rz(b1.x - 70.0, b1.y, 120.0, 0.0))
+    arm.wait()
+    grip.close()
+    grip.wait()
+    arm.move_to(Transform.xyz_rz(b1.x - 70.0, b1.y, 20.0, 0.0))
+    arm.wait()
+    arm.speed = 20.0
+    arm.move(60.0, 0.0, 0.0)
+    arm.wait()
+    moved = np.array([b1.x, b1.y]) - start
+    assert moved[0] > 15.0                                          # b1 was pushed
+    assert b2.bottom == pytest.approx(b1.top, abs=0.01)            # b2 is still on it
+    assert np.linalg.norm(np.array([b2.x - b1.x, b2.y - b1.y]) - rel) < 1.0   # and rode with it
+    assert not [e for e in w.events if e.kind == "topple"]

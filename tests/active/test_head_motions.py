@@ -207,3 +207,49 @@ def test_a_40_by_40_window_is_cheap():
     t2 = clock.now
     assert win.shape == (40, 40, 3)
     assert t1 - t0 == pytest.approx(cam.period / 16) and t2 - t1 == pytest.approx(cam.period)
+
+
+def test_chapter_4s_head_move_translates_the_stereo_head_along_its_own_axes():
+    """head-move (appendix A: "along x or y or z reference to head coordinate") works on any CameraHead."""
+    c = cell(3)
+    h = head(c)
+    a0 = h.truth
+    strict(c).call("head-move", 10.0, -20.0, 30.0)
+    assert not h.moving
+    r = a0.pose().matrix[:3, :3]
+    want = np.asarray(a0.position) + r @ np.array([10.0, -20.0, 30.0])
+    assert np.linalg.norm(np.asarray(h.truth.position) - want) < 1.0          # the Adept's tenths of a mm
+    assert h.truth.heading == pytest.approx(a0.heading) and h.truth.pitch == pytest.approx(a0.pitch)
+
+
+def test_chapter_4s_head_rotate_pans_and_tilts_the_stereo_head_in_place():
+    c = cell(3)
+    h = head(c)
+    a0 = h.truth
+    strict(c).call("head-rotate", 5.0, -3.0)
+    assert not h.moving
+    assert h.truth.heading == pytest.approx(a0.heading - 5.0)                 # + pan turns the view right
+    assert h.truth.pitch == pytest.approx(a0.pitch - 3.0)                     # - tilt looks up
+    assert np.linalg.norm(np.asarray(h.truth.position) - np.asarray(a0.position)) < 1.0
+    assert h.pan == pytest.approx(5.0) and h.tilt == pytest.approx(-3.0)      # what the controller reports
+
+
+def test_hand_stop_stops_the_rtx_descending_at_the_mating_speed():
+    """§6.7: while hand-move-down-slowly (3 mm/s), watch 40 x 40 windows; hand-stop when told."""
+    c = cell(3, away=False)
+    hand, clock = c.devices.hand, c.devices.clock
+    ctx = strict(c)
+    hand.speed = 3.0
+    z0 = c.world.hand_pose.position[2]
+    hand.move(0.0, 0.0, -60.0)
+    t0 = clock.now
+    windows = 0
+    while clock.now - t0 < 3.0:
+        ctx.camera("right").grab(window=(200, 200, 40, 40))
+        windows += 1
+    ctx.call("hand-stop")
+    z1 = c.world.hand_pose.position[2]
+    assert not hand.moving and windows == pytest.approx(3.0 / (0.04 / 16), abs=2)
+    assert (z0 - z1) == pytest.approx(3.0 * (clock.now - t0), abs=0.6)
+    clock.sleep(1.0)
+    assert c.world.hand_pose.position[2] == pytest.approx(z1, abs=1e-9)
