@@ -71,8 +71,10 @@ def hand_approach(ctx, view: PartView) -> ReachResult:
                                                                             shape.finger_thickness)
     inward = ax if float((servo.T @ ax)[1]) > 0 else -ax
     # feel for the top: was the camera's edge the grasped cube's? (a cube behind it can hide it)
-    stepped = ctx.call("hand-move-down-close", top, inward)
-    if stepped > 0:
+    landing = ctx.call("hand-move-down-close", top, inward)
+    if landing.sideways:
+        edge_mid = _found_along(ctx, top, inward, ay)
+    elif landing.stepped > 0:
         edge_mid = _feel_for_the_face(ctx, top, inward, ay)
     # and feel where the far edge is, and which way it runs: the camera put it within a few mm, mostly along
     # its line of sight, and the hand parallel to the edge the camera chose, which may not be the face's
@@ -182,3 +184,16 @@ def _feel_for_the_face(ctx, top: float, inward: np.ndarray, ay: np.ndarray) -> n
     ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
     hand.wait()
     return edge_mid
+
+
+def _found_along(ctx, top: float, inward: np.ndarray, ay: np.ndarray) -> np.ndarray:
+    """Where to look for the far edge when hand-move-down-close found the face along the camera's edge.
+
+    The closed fingers' footprint (the finger width across the edge) met the face somewhere: its far edge
+    is within a cube and a half beyond the hand, which hand-feel-parallel's search covers from half a cube
+    beyond it.  Sideways, the face's middle is felt from where the fingers landed.
+    """
+    hand = ctx.hand()
+    probe = np.asarray(hand.here().position[:2])
+    side = feel_across(ctx, top, ay)
+    return probe - 0.5 * ctx.cube * inward + (0.0 if side is None else side) * ay

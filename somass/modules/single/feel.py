@@ -7,6 +7,7 @@ its z axis stops on whatever the closed fingers meet (force limited, docs/archit
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -18,6 +19,9 @@ from somass.registry import ModuleFailure, behaviour, param
 PROBE_DEPTH = 12.0      #: mm below the top the fingers may go looking for it
 TOUCH_TOL = 5.0         #: mm: a touch this close to the top's height is the top
 MAX_STEP_IN = 72.0      #: mm: the furthest hand-move-down-close steps towards the camera
+#: mm: the furthest hand-move-down-close looks along the camera's edge, each way: the ell's top cube is up to
+#: two cubes along from the lower cube whose edge the camera may have taken, plus the hand's place on it
+ALONG_REACH = 75.0
 #: mm per step of hand-move-down-close towards the camera: the closed fingers stay on the top face over a
 #: cube plus their width, so half a cube cannot step over it, and hand-feel-edge finds the edge within the
 #: last step (its search reaches EDGE_SEARCH either side of the step's middle)
@@ -51,52 +55,86 @@ def touch(ctx, top: float) -> float:
     return float(hand.here().position[2])
 
 
+@dataclass(frozen=True)
+class Landing:
+    """Where hand-move-down-close found the top face, from where it started (mm, base frame)."""
+
+    stepped: float          #: towards the camera (the hidden edge, figure 4-15)
+    sideways: float         #: along the camera's edge, when stepping towards the camera did not find it
+
+
 @behaviour(
     "hand-move-down-close",
     objective="Feel for the part's top with the closed fingers (the z axis is force limited): confirm that the "
-              "hand is over the grasped cube's top face, or step towards the camera until it is.",
+              "hand is over the grasped cube's top face, or step towards the camera until it is, or else "
+              "look along the edge the camera saw.",
     params=(param("top", "value", doc="the height of the part's top face (mm), from the plan's location"),
             param("inward", "value", doc="unit approach-plane direction towards the camera (base frame)")),
     assumptions=("the hand is empty, a few mm above the top edge the camera chose",
                  "the topmost cube is the grasped one (SOMASS presents parts so, §4.6)"),
     uses=("hand-move",),
-    failures=("touched something well above the part's top", "no top face within reach towards the camera"),
+    failures=("touched something well above the part's top", "no top face within reach towards the camera "
+              "or along the edge"),
     requires=("hand-empty",),
-    knows=("height: the fingertips start 3 mm above the top", "height: 15 mm steps towards the camera"),
+    knows=("height: the fingertips start 3 mm above the top", "height: 15 mm steps towards the camera",
+           "size: 15 mm steps along the edge, up to 75 mm each way"),
     senses=("z-force",), coupling=("closed-loop", "each 15 mm step", "the closed fingers rest on the top face"),
     section="§4.4.1 (hand-move-down-close), beyond the thesis: figure 4-15's hidden edge", family=FAMILY,
     level="ground",
-    returns="mm the hand had to step towards the camera to find the top face (0 when the camera's edge was right)",
+    returns="Landing: mm the hand moved towards the camera and along the edge to find the top face (0, 0 when "
+            "the camera's edge was right)",
 )
-def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> float:
+def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> Landing:
     """Why: a cube lying *behind* the handle can rise above its far edge in the picture (a steep view of
     the ell); its edge then looks like the top edge, and no silhouette can tell the two apart.  The hand
-    can: its z axis stops on whatever the closed fingers meet (docs/architecture.md §5)."""
+    can: its z axis stops on whatever the closed fingers meet (docs/architecture.md §5).
+
+    Seen end-on, the ell's lower cubes can make the whole top of the outline (default cell seeds 1, 2 and
+    5, b2, in every figure: /work/notes/findings.md): the camera's edge is then a lower cube's, up to two
+    cubes along the edge from the top one, and stepping towards the camera runs off the part's side.  So
+    it then looks along the edge, both ways, on the line it started from and a step in."""
     hand, gripper, _, _ = rig(ctx)
     tip_length = ctx.hand_shape.tip_length
+    level = top + tip_length / 2.0
     hand.wait()
     gripper.close()
     gripper.wait()
     start = hand.here()
-    above = top + tip_length / 2.0 + PROBE_CLEAR
+    above = level + PROBE_CLEAR
     ctx.call("hand-move", 0.0, 0.0, above - start.position[2])
     hand.wait()
     stepped = 0.0
     try:
         while True:
             z = touch(ctx, top)
-            if z > top + tip_length / 2.0 + TOUCH_TOL:
-                raise ModuleFailure("hand-move-down-close", f"touched something {z - top - tip_length / 2.0:.0f} mm "
+            if z > level + TOUCH_TOL:
+                raise ModuleFailure("hand-move-down-close", f"touched something {z - level:.0f} mm "
                                                             "above the part's top")
-            if z > top + tip_length / 2.0 - TOUCH_TOL:
-                return stepped
+            if z > level - TOUCH_TOL:
+                return Landing(stepped, 0.0)
             if stepped >= MAX_STEP_IN:
-                raise ModuleFailure("hand-move-down-close", f"no top face within {MAX_STEP_IN:.0f} mm towards the camera")
+                break
             ctx.call("hand-move", 0.0, 0.0, above - z)
             hand.wait()
             ctx.call("hand-move", float(inward[0]) * STEP_IN, float(inward[1]) * STEP_IN, 0.0)
             hand.wait()
             stepped += STEP_IN
+        along = np.array([-float(inward[1]), float(inward[0])])
+        origin = np.asarray(start.position[:2], float)
+        for k in range(1, int(ALONG_REACH / STEP_IN) + 1):
+            for side in (1.0, -1.0):
+                for step_in in (0.0, STEP_IN):
+                    goal = origin + side * k * STEP_IN * along + step_in * np.asarray(inward, float)
+                    ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+                    hand.wait()
+                    d = goal - np.asarray(hand.here().position[:2])
+                    ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+                    hand.wait()
+                    z = touch(ctx, top)
+                    if abs(z - level) < TOUCH_TOL:
+                        return Landing(step_in, side * k * STEP_IN)
+        raise ModuleFailure("hand-move-down-close", f"no top face within {MAX_STEP_IN:.0f} mm towards the camera "
+                                                    f"or {ALONG_REACH:.0f} mm along the edge")
     finally:
         ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
         hand.wait()
