@@ -71,3 +71,24 @@ def test_visible_tip_offset_head_on_is_half_the_width_towards_the_camera():
     ax, ay = sv.hand_axes(0)
     o = sv.visible_tip_offset(np.array([-1.0, 0.0]), ax, ay, 20.0, 8.0)
     assert o == pytest.approx([-10.0, 0.0])
+
+
+@pytest.mark.parametrize("yaw_cam, elevation", [(0, 30), (0, 12), (0, 60), (20, 35), (-15, 25)])
+def test_plane_elevation_reads_the_foreshortening_of_a_hand_facing_the_camera(yaw_cam, elevation):
+    """The hand turned head-on (its x along the line of sight): |T x| / |T y| is sin(elevation), §4.4.3."""
+    T = _true_map(yaw_cam, elevation, 1.6)
+    assert sv.plane_elevation(T, yaw_cam) == pytest.approx(elevation, abs=0.01)
+
+
+def test_plane_elevation_of_a_map_that_never_saw_the_line_of_sight_is_what_it_guessed():
+    """A Broyden update along the hand's y leaves T's x column alone: the reading is the guess, not the view
+    (why hand-approach probes along the line of sight before it fails 'near the horizontal')."""
+    T_true = _true_map(0, 30, 1.6)
+    guess = T_true.copy()
+    guess[:, 0] *= 0.3                                   # T₁'s x column from a misread descent
+    _, ay = sv.hand_axes(0)
+    T = sv.update(guess, 20.0 * ay, T_true @ (20.0 * ay))
+    assert sv.plane_elevation(T, 0) < 12.0
+    ax, _ = sv.hand_axes(0)
+    T = sv.update(T, 20.0 * ax, T_true @ (20.0 * ax))
+    assert sv.plane_elevation(T, 0) == pytest.approx(30.0, abs=0.01)
