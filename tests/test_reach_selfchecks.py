@@ -1,0 +1,135 @@
+"""reach's self-checks by touch, each set up in the cell and shown recovering or failing by name (issue 12).
+
+The camera's edge can be wrong in two ways that nothing after ``reach``
+could tell (thesis §3.3, §7.2: a module checks its own result against what
+it senses): turned (the top corner of the outline was a junction with a cube
+behind, default cell seed 1's fork2: the hand 53° from the part, and zget's
+snap turned the part a quarter, so zput stopped a cube high), or a cube off
+along the edge (the ell seen end-on, whose lower cubes make the top of the
+outline, default seeds 1, 2 and 5).  Each test builds the part alone on the
+table (``sim.reach_setup``), puts the hand where the camera's mistake would
+have put it (the truth is read only to set that up and to score) and calls
+the module through the devices.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from sim.reach_setup import trial, truth
+from somass.context import Context
+from somass.data import default_cell
+from somass.geometry import Transform
+from somass.modules.single import feel as F
+from somass.modules.single import servo as sv
+from somass.modules.single.design import SPEED
+from somass.registry import ModuleFailure
+
+
+def _quarter(a: float) -> float:
+    """An angle's distance from the nearest multiple of 90° (a cube's top face looks the same turned so)."""
+    return abs((a + 45.0) % 90.0 - 45.0)
+
+
+def _hand_over(sc, part: str, xy, yaw: float) -> float:
+    """The hand at *xy*, turned to *yaw*, 20 mm above the part's top; returns the top's height (the plan's)."""
+    top = sc.devices.locations[f"{part}.get"].position[2]
+    sc.devices.hand.move_to(Transform.xyz_rz(float(xy[0]), float(xy[1]), top + 20.0, yaw))   # nothing watches
+    sc.devices.hand.wait()
+    sc.devices.hand.speed = SPEED
+    return top
+
+
+def _off_edge(point, centre, yaw: float, half: float) -> float:
+    """How far *point* is from the line of the top face's edge nearest to it (mm; scoring only)."""
+    ax, ay = sv.hand_axes(yaw)
+    d = np.asarray(point, float) - np.asarray(centre, float)
+    return min(abs(abs(float(d @ ax)) - half), abs(abs(float(d @ ay)) - half))
+
+
+@pytest.mark.parametrize("seed, part, turn", [(5, "b3", 25.0), (5, "b3", -35.0), (8, "b4", 40.0), (9, "b7", -15.0)])
+def test_a_hand_turned_from_the_part_is_turned_parallel_by_touch(seed, part, turn):
+    """The camera's edge left the hand *turn* degrees from the part: hand-feel-parallel feels the far edge
+    either side of the face's middle, turns by what it feels, and returns a point of the real edge."""
+    sc, _ = trial(default_cell(), seed, part)
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, part)
+    half = 0.5 * sc.world.parts[part].cube
+    hand_yaw = yaw + turn
+    ax = sv.hand_axes(hand_yaw)[0]
+    seen = np.array([x, y]) + half * sv.hand_axes(yaw)[0]        # the far edge's middle, where the camera put it
+    top = _hand_over(sc, part, np.array([x, y]) + 5.0 * ax, hand_yaw)
+    edge, turned = ctx.call("hand-feel-parallel", top, ax, seen)
+    final = sc.world.hand_pose.yaw
+    assert _quarter(final - yaw) < 3.0, (final, yaw)
+    assert abs(turned) > abs(turn) - 5.0                          # it did turn, by about the error
+    assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
+    assert not sc.devices.gripper.holding and sc.world.hand_pose.position[2] > top + 8.0    # left open, above
+
+
+def test_a_hand_already_parallel_is_not_turned():
+    sc, _ = trial(default_cell(), 5, "b3")
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, "b3")
+    ax = sv.hand_axes(yaw)[0]
+    far = np.array([x, y]) + 15.0 * ax
+    top = _hand_over(sc, "b3", (x, y), yaw)
+    edge, turned = ctx.call("hand-feel-parallel", top, ax, far + 3.0 * ax)   # the camera 3 mm out
+    assert turned == 0.0
+    assert abs(sc.world.hand_pose.yaw - yaw) < 0.5
+    assert abs(float((edge - far) @ ax)) < 1.0
+
+
+def test_a_hand_it_cannot_turn_parallel_fails_by_name(monkeypatch):
+    """No turns allowed: a hand 30° off is a named failure of hand-feel-parallel, not a location passed on."""
+    monkeypatch.setattr(F, "TURNS", 0)
+    sc, _ = trial(default_cell(), 5, "b3")
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, "b3")
+    ax = sv.hand_axes(yaw + 30.0)[0]
+    top = _hand_over(sc, "b3", (x, y), yaw + 30.0)
+    with pytest.raises(ModuleFailure) as exc:
+        ctx.call("hand-feel-parallel", top, ax, np.array([x, y]) + 15.0 * sv.hand_axes(yaw)[0])
+    assert exc.value.module == "hand-feel-parallel" and "still turned" in str(exc.value)
+
+
+def _lower_cube(sc, part: str):
+    """A cube of *part* on the table, two cubes along the part from its top cube (the ell's far end)."""
+    p = sc.world.parts[part]
+    c = p.cube_centres()
+    top = c[int(np.argmax(c[:, 2]))]
+    low = [q for q in c if q[2] < top[2] - 0.5 * p.cube]
+    far = max(low, key=lambda q: math.hypot(q[0] - top[0], q[1] - top[1]))
+    return top, far
+
+
+@pytest.mark.parametrize("seed", [5, 6])
+def test_a_location_a_cube_off_along_the_edge_is_found_by_touch(seed):
+    """The camera took a lower cube's edge, two cubes along the ell from its top cube (default seeds 1, 2, 5):
+    stepping towards the camera runs off the ell's side, so hand-move-down-close looks along the edge and
+    lands on the top face."""
+    sc, _ = trial(default_cell(), seed, "b2")
+    ctx = Context(sc.devices)
+    top_cube, low = _lower_cube(sc, "b2")
+    along = np.asarray(top_cube[:2] - low[:2], float)
+    along /= np.linalg.norm(along)
+    yaw = math.degrees(math.atan2(along[0], -along[1]))           # the hand's y along the ell: its x across
+    inward = -sv.hand_axes(yaw)[0]
+    top = _hand_over(sc, "b2", low[:2], yaw)
+    landing = ctx.call("hand-move-down-close", top, inward)
+    assert landing.sideways != 0.0
+    hx, hy = sc.world.hand_pose.position[:2]
+    assert math.hypot(hx - top_cube[0], hy - top_cube[1]) < 0.5 * sc.world.parts["b2"].cube + 10.0   # over the top face
+    assert not sc.devices.gripper.holding
+
+
+def test_no_top_face_near_the_hand_fails_by_name():
+    """The hand two and a half cubes from any part: hand-move-down-close says so, it does not pretend."""
+    sc, _ = trial(default_cell(), 5, "b3")
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, "b3")
+    ax = sv.hand_axes(yaw)[0]
+    top = _hand_over(sc, "b3", np.array([x, y]) - 200.0 * ax, yaw)
+    with pytest.raises(ModuleFailure) as exc:
+        ctx.call("hand-move-down-close", top, -ax)
+    assert exc.value.module == "hand-move-down-close" and "along the edge" in str(exc.value)
