@@ -3,7 +3,7 @@
 The thesis ran each of 6 plans twice with the parts disturbed ±30 mm / ±15°
 and saw no failure (§4.7).  Here: the chair on the reach cell (the default
 cell with the camera placed for reach) over seeds, the issue's done-when
-(the default cell, seed 4), and plan56-reach.
+(the default cell, seed 4); plan56-reach is tests/test_plan56_reach.py.
 """
 from pathlib import Path
 
@@ -42,10 +42,6 @@ def test_chair_by_reach_verifies(chair_plans, cell, seed):
     assert r.exit_code == 0, r.output[-1500:]
     assert "verified: the assembly is the target figure" in r.output
 
-
-def test_plan56_reach_runs():
-    r = CliRunner().invoke(cli, ["run", str(ROOT / "plans/plan56-reach.txt"), "--seed", "4"])
-    assert r.exit_code == 0, r.output[-1500:]
 
 
 def test_a_finger_gap_plan_scored_against_its_figure_keeps_its_pads(tmp_path):
