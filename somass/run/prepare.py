@@ -142,6 +142,6 @@ def prepare(plan: str, *, cell: str | None = None, seed: int = 0, shape: str | N
     if disturbance is not None:
         disturbance = check_disturbance(*disturbance)
     return PreparedRun(plan_path=path, program=read_yaws(program, reading), source_lines=tuple(lines),
-                       cell_path=cell_path, cell_label=cell or "default", seed=seed, header=header,
+                       cell_path=cell_path, cell_label=cell or entry.cell or "default", seed=seed, header=header,
                        shape_cells=shape_cells, yaw_reading=reading, disturbance=disturbance,
                        trace_path=trace_path, frames_dir=frames, video_path=video, fps=fps)
