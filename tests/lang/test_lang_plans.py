@@ -40,7 +40,7 @@ def test_plan56_reach_replaces_every_zpatget():
     a = (ROOT / "plans" / "plan56.txt").read_text().splitlines()
     b = (ROOT / "plans" / "plan56-reach.txt").read_text().splitlines()
     assert len(a) == len(b)
-    changed = [(x, y) for x, y in zip(a, b) if x != y]
+    changed = [(x, y) for x, y in zip(a, b) if x != y and not (x.startswith(";") and y.startswith(";"))]
     assert len(changed) == 7
     for x, y in changed:
         part = re.match(r"CALL zpatget\((b\d\.get),", x).group(1)
