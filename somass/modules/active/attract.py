@@ -26,8 +26,11 @@ x-lean the vertical has is left in the horizontal move.
 the left camera, the right vertical edges are used, and vice versa for the
 right camera" (§6.6); the fingers hide part of the held block's outline, its
 side edges stay clear.  Seen from the side, only the x of each camera says
-anything horizontal, so (t_x,L, t_x,R) is solved through J's 2×2 horizontal
-block.  Both stop when the next move would shift the image less than
+anything horizontal: in each camera the offset is taken across the line the
+held block would come down along, J's z column again (a head looking a few
+degrees up or down tilts the image of the vertical: over 10 cm of height a
+pure x alignment was 17 mm off, seed 3), and the two offsets are solved
+through J's 2×2 horizontal block.  Both stop when the next move would shift the image less than
 :data:`STOP_PX` (appendix A: "until no movement").
 """
 from __future__ import annotations
@@ -56,16 +59,30 @@ def translation(held: Shape, table: Shape) -> tuple[float, float]:
     return attract(held.segments(), table.segments()).displacement(held.centroid)
 
 
-def edge_translation(held: Shape, table: Shape, side: str) -> float:
-    """The x translation that brings the held block's vertical edges on *side* onto the table block's."""
-    he, te = side_edges(held, side), side_edges(table, side)
-    if not he or not te:
-        who = "held" if not he else "table"
+def outer_edge(shape: Shape, side: str):
+    """The block's outermost vertical edge on *side* (its silhouette there), or None."""
+    edges = side_edges(shape, side)
+    if not edges:
+        return None
+    pick = max if side == "right" else min
+    return pick(edges, key=lambda e: 0.5 * (e[0][0] + e[1][0]))
+
+
+def edge_offset(held: Shape, table: Shape, side: str, vertical) -> float:
+    """Pixels, along the image x, from the line the held block's outer vertical edge on *side* would come
+    down along (the image of the hand's vertical motion, *vertical* = (dx, dy) per unit of m3) to the table
+    block's outer edge on that side.
+
+    With one edge each, the shape attractor's translation (8.28 for a single pair) is the vector between the
+    edges' middles; it is taken across the line of descent.
+    """
+    he, te = outer_edge(held, side), outer_edge(table, side)
+    if he is None or te is None:
+        who = "held" if he is None else "table"
         raise ValueError(f"no vertical edge on the {side} of the {who} block")
-    mob = np.array([(*a, *b) for a, b in he], dtype=float)
-    tgt = np.array([(*a, *b) for a, b in te], dtype=float)
-    mid = tuple(0.5 * (mob[0, :2] + mob[0, 2:]))
-    return attract(mob, tgt, oriented=False).displacement(mid)[0]
+    tx, ty = 0.5 * (te[0] + te[1]) - 0.5 * (he[0] + he[1])
+    dx, dy = float(vertical[0]), float(vertical[1])
+    return float(tx - (dx / dy) * ty) if abs(dy) > 1e-9 else float(tx)
 
 
 def horizontal(J: np.ndarray, x: np.ndarray, perspective: bool = True) -> np.ndarray:
@@ -156,7 +173,8 @@ def hand_move_above_approximate(ctx, servo: BlockServo, perspective=True) -> int
 def hand_move_above_precise(ctx, servo: BlockServo) -> int:
     def step(s: BlockServo) -> np.ndarray:
         try:
-            tx = [edge_translation(s.held[c].shape, s.table[c].shape, SIDES[c]) for c in CAMERAS]
+            tx = [edge_offset(s.held[c].shape, s.table[c].shape, SIDES[c], s.cal.full[[k, 2 + k], 2])
+                  for k, c in enumerate(CAMERAS)]
         except ValueError as exc:
             raise ModuleFailure("hand-move-above-precise", str(exc)) from None
         A = s.cal.full[:2, :2]

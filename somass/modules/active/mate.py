@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from somass.modules.active.design import FAMILY, RIGHT
-from somass.modules.active.seeing import gap_rows, shapes
+from somass.modules.active.seeing import gap_band, gap_rows, shapes
 from somass.modules.active.state import BlockServo
 from somass.modules.stereo.devices import motor_arm
 from somass.modules.stereo.seeing import wood_mask
@@ -34,11 +34,15 @@ from somass.registry import ModuleFailure, behaviour, param
 
 SLOW = 3.0              #: mm/s: the slow speed of mating (§6.9)
 WINDOW = 40             #: pixels: the side of the tracking window (§6.9)
-GAP_PX = 2.0            #: pixels: the gap is closed below this (the thesis's e; its 5 px, see the docstring)
+GAP_PX = 1.0            #: pixels: the gap is closed below this (the thesis's e; its 5 px, see the docstring)
 #: How far below the held block's bottom the slow descent aims, as a share of the gap seen at its start (the
 #: force-limited z stops it on contact anyway; the share leaves room for a gap misjudged by a third).
 OVERSHOOT = 1.5
-MAX_FRAMES = 4000       #: window grabs before the module gives up
+#: Wood straight through the window reads as a closed gap only if the last gap seen was under this many
+#: thresholds (else the window has slid off the gap onto a block).
+CLOSING = 4.0
+CONTACT = 0.5           #: m3 units: a descent that stopped this far short of where it was sent met the block below
+MAX_FRAMES = 20000      #: window grabs before the module gives up
 #: While the gap is wide the next look can wait: until the hand, at the slow speed, has closed this share of
 #: the gap seen (in the image, through J's vertical column); near the threshold every window is looked at.
 #: Looking at 400 Hz all the way down would cost minutes of computing for nothing.
@@ -75,13 +79,13 @@ def gap_window(servo: BlockServo, camera: str = RIGHT, size: int = WINDOW) -> tu
     objective="Move the held block down slowly (3 mm/s) while tracking the gap in a 40 × 40 window on the "
               "right camera; stop the hand when the gap is under the threshold.",
     params=(param("servo", "value", doc="BlockServo: the blocks tracked in the side view, J for it"),
-            param("gap", "value", doc="the threshold, pixels (default 2)")),
+            param("gap", "value", doc="the threshold, pixels (default 1)")),
     assumptions=("the held block is just above the other, aligned (hand-move-above-precise)",
                  "the view is from the side, the gap seen (view-gap)", "J is valid for this view"),
     uses=("hand-stop",),
     failures=("the gap is not seen in the window or the frame", "the gap did not close"),
     requires=("part-in-hand", "J-valid"),
-    knows=("speed: 3 mm/s", "size: the 40 × 40 window", "threshold: the gap closed under 2 px"),
+    knows=("speed: 3 mm/s", "size: the 40 × 40 window", "threshold: the gap closed under 1 px"),
     senses=("camera", "z-force"),
     coupling=("closed-loop", "each window grab, while the hand moves", "the gap is under the threshold"),
     section="§6.7, §6.9, figure 6-7, appendix A", family=FAMILY, level="ground",
@@ -111,21 +115,32 @@ def mate_blocks(ctx, servo: BlockServo, gap=GAP_PX) -> float:
     t0, f0 = ctx.cell.clock.now, servo.window_frames
     try:
         motors.wait()
+        goal = motors.motors()[2] - depth
         motors.move_motors(0.0, 0.0, -depth)              # start, and sense while it moves (§6.7)
-        g = first
+        g: float | None = first
+        last: float | None = None
         for _ in range(MAX_FRAMES):
             img = cam.grab(window=win, colour=True)
             servo.window_frames += 1
-            g = gap_rows(img, win)
+            g = gap_band(img)
+            if g is not None and g < e and (last is None or last > CLOSING * e):
+                g = None        # wood through the window, but the gap was not closing: the window is off it
             if g is not None and g < e:
                 ctx.call("hand-stop")
                 return g
-            if g is not None and g > 2.0 * e:
-                ctx.cell.clock.sleep(LOOK_AHEAD * (g - e) / (SLOW * max(per_unit, 1e-6)))
+            if g is not None:
+                last = g
+            # the gap now: seen, or (not yet in the window) the first one less what the hand has come down since
+            rate = SLOW * max(per_unit, 1e-6)                   # pixels per second the gap closes
+            seen_g = g if g is not None else max(0.0, first - rate * (ctx.cell.clock.now - t0))
+            if seen_g > 2.0 * e:
+                ctx.cell.clock.sleep(LOOK_AHEAD * (seen_g - e) / rate)
             if not motors.moving:     # stopped by what is below (the force-limited z): one more look
                 img = cam.grab(window=win, colour=True)
                 servo.window_frames += 1
-                g = gap_rows(img, win)
+                g = gap_band(img)
+                if motors.motors()[2] > goal + CONTACT:
+                    return 0.0 if g is None else g      # stopped short of the goal: the block is on the other
                 break
             row = bottom_row(img)
             if row is None:

@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 
 from somass.modules.active.design import MIN_EDGE, MIN_SHAPE_AREA, OUTLINE_EPS, VERTICAL_TOL
+from somass.modules.stereo.design import WOOD_REDNESS
 from somass.modules.stereo.seeing import wood_mask
 
 #: (x, y, w, h) pixels
@@ -280,3 +281,42 @@ def bottom_pair(shape: Shape) -> list[tuple[np.ndarray, np.ndarray]]:
         if e is not None and off_vertical(*e) >= VERTICAL_TOL and float(np.hypot(*(e[1] - e[0]))) >= MIN_EDGE:
             out.append(e)
     return sorted(out, key=lambda e: -float(np.hypot(*(e[1] - e[0]))))
+
+
+#: Darkness (0 wood … 1 cloth) a row of a gap window must reach to belong to the gap's dark band.
+BAND_DARK = 0.1
+
+
+def gap_band(bgr: np.ndarray) -> float | None:
+    """The gap in a small window straddling it, in pixels to a fraction: the dark band's integrated darkness.
+
+    Each row's wood-ness is its mean redness (red minus blue, what ``wood_mask`` thresholds) over the
+    window's columns, so the wood's grain averages out; a row's darkness is how far it falls short of the
+    wood's level (the window's 90th percentile row).  The band is the run of dark rows round the darkest one
+    between the upper and the lower wood, and its width is the sum of their darkness: an anti-aliased edge
+    counts for the share of it that is dark, so the width is good to a fraction of a pixel, where the
+    binary mask (closed by 3 × 3 to join the grain) fills a gap of 2 px.  None unless the window has wood at
+    its top and at its bottom (both blocks in it).
+    """
+    red = bgr[..., 2].astype(np.float32) - bgr[..., 0].astype(np.float32)
+    r = red.mean(axis=1)
+    wood = float(np.percentile(r, 90))
+    if wood < 2.0 * WOOD_REDNESS:
+        return None
+    d = np.clip((wood - r) / wood, 0.0, 1.0)
+    is_wood = r > 0.5 * wood
+    n = len(r)
+    edge = max(2, n // 8)
+    if not is_wood[:edge].any() or not is_wood[-edge:].any():
+        return None
+    top = int(np.flatnonzero(is_wood[:edge])[0])
+    bottom = n - edge + int(np.flatnonzero(is_wood[-edge:])[-1])
+    k = top + int(np.argmax(d[top:bottom + 1]))
+    if d[k] < BAND_DARK:
+        return 0.0
+    i = j = k
+    while i > top and d[i - 1] >= BAND_DARK:
+        i -= 1
+    while j < bottom and d[j + 1] >= BAND_DARK:
+        j += 1
+    return float(d[i:j + 1].sum())
