@@ -289,8 +289,9 @@ def _bump_fixed(simcell: Any, fault: Fault, seed: int) -> None:
     d = rng.normal(0.0, 1.0, 3)
     d = d / max(float(sum(v * v for v in d)) ** 0.5, 1e-9)
     at = float(rng.uniform(*FIXED_BUMP_WINDOW_S)) if fault.at is None else fault.at
-    simcell.world.add_actor(FixedCameraBump(simcell.world, mounts[name], name, at, tuple(float(v) for v in u), deg,
-                                            tuple(float(mm * v) for v in d)))
+    axis = (float(u[0]), float(u[1]), float(u[2]))
+    shift = (float(mm * d[0]), float(mm * d[1]), float(mm * d[2]))
+    simcell.world.add_actor(FixedCameraBump(simcell.world, mounts[name], name, at, axis, deg, shift))
 
 
 def _bump_camera(simcell: Any, fault: Fault, seed: int) -> None:

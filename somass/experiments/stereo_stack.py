@@ -75,6 +75,7 @@ class StackTrial:
     calibration_moves: tuple[int, ...] = ()          #: calibrate's moves per pick (0 with the grid)
     grid_moves: int = 0                              #: calibrate-grid's moves before the stack
     pick_wall_s: tuple[float, ...] = ()              #: wall seconds of each pick
+    pick_cpu_s: tuple[float, ...] = ()               #: CPU seconds of each pick (this process; load-proof)
 
 
 @dataclass(frozen=True)
@@ -103,6 +104,7 @@ class StackReport:
         blind = [g[0] for t in self.trials for g in t.blind]
         cal = [m for t in self.trials for m in t.calibration_moves]
         walls = [w for t in self.trials for w in t.pick_wall_s]
+        cpus = [c for t in self.trials for c in t.pick_cpu_s]
         frames = sum(t.frames for t in self.trials)
         sim_s = sum(t.sim_s for t in self.trials)
         wall_s = sum(t.wall_s for t in self.trials)
@@ -124,7 +126,9 @@ class StackReport:
                "mean_calibration_moves_per_pick": r(np.mean(cal)) if cal else None,
                "grid_calibration_moves": r(np.mean([t.grid_moves for t in self.trials])) if self.trials else None,
                "mean_pick_wall_s": r(np.mean(walls)) if walls else None,
-               "max_pick_wall_s": r(np.max(walls)) if walls else None}
+               "max_pick_wall_s": r(np.max(walls)) if walls else None,
+               "mean_pick_cpu_s": r(np.mean(cpus)) if cpus else None,
+               "max_pick_cpu_s": r(np.max(cpus)) if cpus else None}
         if self.vision is not None:
             v = self.vision
             out.update({"vision_hz_one_camera_sim": r(v.one_sim_hz), "vision_hz_one_camera_wall": r(v.one_wall_hz),
@@ -154,6 +158,7 @@ def run_one(i: int, setup: StackSetup, blind: bool = False, jacobian: str = "bro
     moves: list[int] = []
     cal: list[int] = []
     walls: list[float] = []
+    cpus: list[float] = []
     grid_moves = 0
     failure = None
     try:
@@ -170,9 +175,10 @@ def run_one(i: int, setup: StackSetup, blind: bool = False, jacobian: str = "bro
         refs = [Ref(n, lambda n=n: box[n], lambda v, n=n: box.__setitem__(n, v)) for n in BLOCKS]
         ctx.call("get-three-blocks-stereo", *refs)
         for level, name in enumerate(BLOCKS):
-            w0 = time.perf_counter()
+            w0, c0 = time.perf_counter(), time.process_time()
             servo = ctx.call("pick-using", box[name], how)
             walls.append(time.perf_counter() - w0)
+            cpus.append(time.process_time() - c0)
             moves.append(servo.moves)
             cal.append(servo.calibration_moves)
             ctx.call("hand-move-to-place", setup.place)
@@ -184,7 +190,7 @@ def run_one(i: int, setup: StackSetup, blind: bool = False, jacobian: str = "bro
     frames, sim_s = setup.frames() - f0, setup.sim_time() - s0
     return StackTrial(i, tuple(setup.grasps()), tuple(moves), failure is None and setup.verified(), failure,
                       tuple(setup.blind()) if blind and setup.blind is not None else (), frames, sim_s, wall,
-                      tuple(cal), grid_moves, tuple(walls))
+                      tuple(cal), grid_moves, tuple(walls), tuple(cpus))
 
 
 def vision_rate(devices: Cell, looks: int = 10) -> VisionRate:
@@ -245,6 +251,7 @@ def rows(rep) -> list[dict[str, Any]]:
         d["calibration_moves"] = list(t.calibration_moves)
         d["grid_calibration_moves"] = t.grid_moves
         d["pick_wall_s"] = [round(w, 3) for w in t.pick_wall_s]
+        d["pick_cpu_s"] = [round(c, 3) for c in t.pick_cpu_s]
         if t.blind:
             d["blind_position_error_mm"] = [round(g[0], 3) for g in t.blind]
         out.append(d)
@@ -312,7 +319,8 @@ def table(rep) -> str:
     row("calibration moves per pick", s["mean_calibration_moves_per_pick"], "3")
     if rep.jacobian == "grid":
         row("grid calibration moves", s["grid_calibration_moves"], "528 matrices (25x50x35 cm, 5 cm)")
-    row("pick wall s, mean / max", f"{s['mean_pick_wall_s']}/{s['max_pick_wall_s']}", "")
+    row("pick wall s, mean / max", f"{s['mean_pick_wall_s']}/{s['max_pick_wall_s']}", "(goal: 2 s)")
+    row("pick CPU s, mean / max", f"{s['mean_pick_cpu_s']}/{s['max_pick_cpu_s']}", "")
     if "blind_mean_position_error_mm" in s:
         row("blind (kinematics) mean mm", s["blind_mean_position_error_mm"], "no better than 3-4")
         row("blind (kinematics) max mm", s["blind_max_position_error_mm"], "")

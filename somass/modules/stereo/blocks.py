@@ -21,6 +21,7 @@ from somass.modules.stereo.devices import frames
 from somass.modules.stereo.seeing import block_centre, nearest, wood_blobs
 from somass.modules.stereo.views import BlockHandle, point
 from somass.registry import ModuleFailure, behaviour, param
+from somass.vision.blobs import Blob
 
 #: pixels: a block found again is within this of where its handle saw it (the blocks do not move until
 #: picked; the image noise is a pixel or two, and the nearest other block is some 60 px away)
@@ -33,7 +34,7 @@ AMBIGUITY = 2.0
 BLOCKS = 3
 
 
-def find_again(blobs: list, at) -> object | None:
+def find_again(blobs: list[Blob], at) -> Blob | None:
     """The blob that is the block its handle saw at *at*: the nearest within MATCH_RADIUS, or the only one near."""
     near = nearest(blobs, at, MATCH_RADIUS)
     if near is not None:

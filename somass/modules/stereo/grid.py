@@ -83,7 +83,7 @@ def calibrate_grid(ctx, lo, hi, grid):
         made += 1
         m = np.asarray(arm.motors()[:3], dtype=float)
         try:
-            if hand is None:
+            if hand is None or last_cal is None:
                 hand = ctx.call("find-hand-stereo")
             else:
                 hand = ctx.call("locate-hand-stereo", hand, last_cal.full @ (m - last_m))

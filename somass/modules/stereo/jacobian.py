@@ -59,7 +59,7 @@ class JacobianStrategy(Protocol):
     def calibrates(self) -> bool:
         """Does each pick run ``calibrate`` (three moves) for its J?"""
 
-    def at(self, cal: Calibration, arm) -> Calibration:
+    def at(self, cal: Calibration | None, arm) -> Calibration:
         """The J to use with the *arm*'s hand where it is now (only the grid asks the controller where that is)."""
 
     def seen(self, cal: Calibration, move, change) -> Calibration:
@@ -76,7 +76,9 @@ class Once:
     def calibrates(self) -> bool:
         return True
 
-    def at(self, cal: Calibration, arm) -> Calibration:
+    def at(self, cal: Calibration | None, arm) -> Calibration:
+        if cal is None:
+            raise ValueError(f"the {self.name} strategy needs calibrate's J first")
         return cal
 
     def seen(self, cal: Calibration, move, change) -> Calibration:
@@ -95,7 +97,9 @@ class Broyden:
     def calibrates(self) -> bool:
         return True
 
-    def at(self, cal: Calibration, arm) -> Calibration:
+    def at(self, cal: Calibration | None, arm) -> Calibration:
+        if cal is None:
+            raise ValueError(f"the {self.name} strategy needs calibrate's J first")
         return cal
 
     def seen(self, cal: Calibration, move, change) -> Calibration:
@@ -139,9 +143,9 @@ class JacobianGrid(Handle):
             s = np.minimum(scale[tuple(a)], scale[tuple(b)])[..., None, :]
             worst = (d / s).max(axis=(-2, -1))
             for idx in zip(*np.nonzero(worst > SMOOTHNESS)):
-                j = list(idx)
-                j[axis] += 1
-                out.append((tuple(int(v) for v in idx), tuple(int(v) for v in j), float(worst[idx])))
+                i0 = (int(idx[0]), int(idx[1]), int(idx[2]))
+                i1 = tuple(v + (1 if k == axis else 0) for k, v in enumerate(i0))
+                out.append((i0, (i1[0], i1[1], i1[2]), float(worst[idx])))
         return out
 
     def smooth_share(self) -> float:

@@ -40,18 +40,14 @@ from somass.registry import ModuleFailure, behaviour, param
 LEAN_LIMIT = 15.0
 
 
-_SPEC = dict(
-    assumptions=("the hand is empty, above the working area and in view of both cameras",
-                 "the robot's vertical axis is within about ±10° of vertical (§7.4)",
-                 "the block has not moved since get-three-blocks saw it"),
-    failures=("the vertical axis leans beyond what move-above-then-down-half tolerates",
-              "the fingers closed on nothing", "(and its callees': J ill-conditioned, the servo not converging, "
-                                               "a block not seen in both cameras)"),
-    requires=("hand-empty",), ensures=("part-in-hand", "J-valid"), breaks=("hand-empty",),
-    knows=(), senses=("stereo-cameras", "camera", "finger-sensor"),
-    coupling=("closed-loop", "each servo move", "the hand is above the block, then the blind grasp"),
-    section="§5.3.2, §5.6, §5.7, §7.4, §9.2, appendix A", family=FAMILY,
-)
+_ASSUMES = ("the hand is empty, above the working area and in view of both cameras",
+            "the robot's vertical axis is within about ±10° of vertical (§7.4)",
+            "the block has not moved since get-three-blocks saw it")
+_FAILS = ("the vertical axis leans beyond what move-above-then-down-half tolerates",
+          "the fingers closed on nothing", "(and its callees': J ill-conditioned, the servo not converging, "
+                                           "a block not seen in both cameras)")
+_COUPLING = ("closed-loop", "each servo move", "the hand is above the block, then the blind grasp")
+_SECTION = "§5.3.2, §5.6, §5.7, §7.4, §9.2, appendix A"
 
 
 def calibration_moves(cal) -> int:
@@ -68,7 +64,9 @@ def calibration_moves(cal) -> int:
     uses=("find-hand-stereo", "calibrate", "hand-move-above-stereo", "hand-move-down-half-stereo",
           "hand-rotate-to-parallel-fixed", "hand-move-motors", "open-fingers", "close-fingers"),
     level="ground",
-    **_SPEC,
+    assumptions=_ASSUMES, failures=_FAILS, requires=("hand-empty",), ensures=("part-in-hand", "J-valid"),
+    breaks=("hand-empty",), knows=(), senses=("stereo-cameras", "camera", "finger-sensor"), coupling=_COUPLING,
+    section=_SECTION, family=FAMILY,
 )
 def pick_using(ctx, p, jacobian):
     if not isinstance(p, BlockHandle):
@@ -95,6 +93,7 @@ def pick_using(ctx, p, jacobian):
     # rotation turns the hand about the tool point, so it does not change z, but may turn the tips edge-on
     # (looking again after the turn was tried: seen turned, the tips put the hand 1.8 mm off on average, against
     # 1.4 mm with the turns' landing errors left in; stereo-cell seeds 0-7)
+    assert servo.error is not None        # hand-move-above-stereo looked at least once
     z = float((servo.cal.Jinv @ servo.error[:3])[2])
     ctx.call("hand-rotate-to-parallel-fixed", p, servo)
     if z >= 0.0:
@@ -116,7 +115,9 @@ def pick_using(ctx, p, jacobian):
               "on one camera, then blind down by the z J gives, close, and back up (J updated on the run).",
     params=(param("p", "handle", "in", "the block, a handle from get-three-blocks"),),
     uses=("pick-using",),
-    **_SPEC,
+    assumptions=_ASSUMES, failures=_FAILS, requires=("hand-empty",), ensures=("part-in-hand", "J-valid"),
+    breaks=("hand-empty",), knows=(), senses=("stereo-cameras", "camera", "finger-sensor"), coupling=_COUPLING,
+    section=_SECTION, family=FAMILY,
 )
 def pick(ctx, p):
     return ctx.call("pick-using", p, Broyden())
