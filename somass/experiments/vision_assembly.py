@@ -9,7 +9,9 @@ degrees.  All runs were successful without a single failure" (§4.7).
 Here the plans are the somass planner's, acquiring every part with ``reach``
 (``somass plan SHAPE --acquire reach``): the chair and the other bundled
 figures, in :data:`FIGURES` order.  Trial *i* assembles figure *i* mod *P*
-with seed *S + i*, the parts disturbed ±30 mm and ±15° (:data:`DISTURBANCE`).
+with seed *S + i*, the parts disturbed ±30 mm and ±15° (:data:`DISTURBANCE`),
+and is scored against its plan's ``somass-target`` header (every part in its
+own cells).
 The count of verified assemblies has a 95 % Wilson interval
 (:func:`somass.trials.summary.wilson`), and the failures are grouped by the
 module that failed and the assumption it named, as ``somass trials`` does.
@@ -208,7 +210,9 @@ def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], 
             done = {i: Trial(**d) for i, d in store.experiment_trials(key).items() if i < n}
 
         def run_series(plan: str, shape: str, seeds: Sequence[int], on_result: Callable[[int, dict], None]) -> None:
-            spec = {"plan": plan, "cell": cell_path, "shape": shape, "disturbance": list(DISTURBANCE)}
+            # scored by the plan's somass-target header: each part in its own cells (less its pads), which is
+            # stricter than --shape's "the parts fill the figure"
+            spec = {"plan": plan, "cell": cell_path, "disturbance": list(DISTURBANCE)}
             engine.run(spec, list(seeds), trial, on_result, workers=workers)
 
         def on_trial(t: Trial) -> None:
