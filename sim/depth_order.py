@@ -71,24 +71,25 @@ def _overlap_area(a: np.ndarray, b: np.ndarray) -> float:
     return float(area)
 
 
-def repair(order: np.ndarray, vi: np.ndarray, vf: np.ndarray, corners: np.ndarray, rot: np.ndarray,
-           ctr: np.ndarray, half: np.ndarray, cpos: np.ndarray, uv: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """The face drawing *order* (indices into the faces: box *vi*, face *vf*), repaired where it draws a face
-    before a face it may hide; unchanged (the same array) where it does not.
+def repair(boxes_of: np.ndarray, polys: np.ndarray, corners: np.ndarray, rot: np.ndarray, ctr: np.ndarray,
+           half: np.ndarray, cpos: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """The permutation of the faces to draw (*boxes_of*: each face's box, in the painter's order; *polys*:
+    their image polygons, m×k×2 px) that draws no face before a face it may hide.
 
     Only faces whose images overlap by more than :data:`MIN_OVERLAP` px² count: faces that merely touch
     along an edge may be drawn either way (the old way keeps the old bits).  A face drawn too late is moved
     to just before the first face it must precede, until none is (or a cycle is met: then it stops).
+    Where nothing needs moving the identity comes back, so the frame is the painter's to the bit.
     """
-    seq = vi[order]
-    boxes = np.unique(seq)
+    m = len(boxes_of)
+    ident = np.arange(m)
+    boxes = np.unique(boxes_of)
     if len(boxes) < 2:
-        return order
+        return ident
     must = hides(corners[boxes], rot[boxes], ctr[boxes], half[boxes], cpos) & _boxes_overlap(uv[boxes])
     if not must.any():
-        return order
-    where = {int(b): np.nonzero(seq == b)[0] for b in boxes}                     # positions of each box's faces
-    polys = uv[vi[order][:, None], faces[vf[order]]]                             # m×4×2, in drawing order
+        return ident
+    where = {int(b): np.nonzero(boxes_of == b)[0] for b in boxes}               # each box's faces
     before: list[tuple[int, int]] = []                                           # (q, p): q must come before p
     for fi, bi in zip(*np.nonzero(must)):
         for p in where[int(boxes[fi])]:
@@ -96,14 +97,14 @@ def repair(order: np.ndarray, vi: np.ndarray, vf: np.ndarray, corners: np.ndarra
                 if q > p and _overlap_area(polys[p], polys[q]) > MIN_OVERLAP:
                     before.append((int(q), int(p)))
     if not before:
-        return order
-    seq_list = list(range(len(order)))                                           # positions, rearranged
+        return ident
+    seq = list(range(m))
     for _ in range(4 * len(before) + 4):
-        pos = {f: i for i, f in enumerate(seq_list)}
+        pos = {f: i for i, f in enumerate(seq)}
         late = [(q, p) for q, p in before if pos[q] > pos[p]]
         if not late:
             break
         q, p = late[0]
-        seq_list.remove(q)
-        seq_list.insert(seq_list.index(p), q)
-    return order[np.asarray(seq_list)]
+        seq.remove(q)
+        seq.insert(seq.index(p), q)
+    return np.asarray(seq)

@@ -60,7 +60,9 @@ def inset(polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     p = np.asarray(polys, dtype=float)
     if len(p) == 0:
         return p, np.ones(0)
-    nxt = np.roll(p, -1, axis=1)
+    k = p.shape[1]
+    ahead, behind = (np.arange(k) + 1) % k, (np.arange(k) - 1) % k
+    nxt = p[:, ahead]
     e = nxt - p                                                              # edge k: vertex k to k+1
     area = 0.5 * np.sum(p[..., 0] * nxt[..., 1] - nxt[..., 0] * p[..., 1], axis=1)      # signed
     length = np.linalg.norm(e, axis=2)
@@ -69,8 +71,8 @@ def inset(polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     n /= np.maximum(length, 1e-9)[..., None]
     width = 2.0 * np.abs(area) / np.maximum(length.sum(axis=1), 1e-9)      # a sliver's width (a square's: its side / 2)
     d = np.minimum(spread(e), (width / 2.0)[:, None])                       # m×k
-    dp = np.roll(d, 1, axis=1)
-    prev = np.roll(n, 1, axis=1)                                            # the edge before each vertex
+    dp = d[:, behind]
+    prev = n[:, behind]                                                     # the edge before each vertex
     # the vertex where the two offset edges meet: n·x = d for this edge, prev·x = dp for the one before
     det = prev[..., 0] * n[..., 1] - prev[..., 1] * n[..., 0]
     ok = np.abs(det) > 0.2

@@ -475,14 +475,15 @@ class Renderer:
                 vi, vf = vi[keep], vf[keep]
         d = fc[vi, vf] - cpos
         order = np.argsort(-np.einsum("ik,ik->i", d, d), kind="stable")
-        if self.sensor.exact:                    # a small box in front of a big face (sim.depth_order)
-            order = repair_order(order, vi, vf, corners, rot, ctr, half, cpos, uv, _FACES)
         vi, vf = vi[order], vf[order]
         polys = uv[vi[:, None], _FACES[vf]]                                                 # m,4,2
         seen = _inside(polys, ww, hh)
         polys, seen = polys[seen], np.nonzero(seen)[0]
         shares = None
-        if self.sensor.exact:                    # faces no bigger than they are (sim.outline)
+        if self.sensor.exact:
+            # a small box in front of a big face (sim.depth_order); faces no bigger than they are (sim.outline)
+            perm = repair_order(vi[seen], polys, corners, rot, ctr, half, cpos, uv)
+            polys, seen = polys[perm], seen[perm]
             polys, shares = inset(polys)
             keep = shares >= MIN_SHARE
             polys, seen, shares = polys[keep], seen[keep], shares[keep]
