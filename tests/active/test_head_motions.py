@@ -253,3 +253,22 @@ def test_hand_stop_stops_the_rtx_descending_at_the_mating_speed():
     assert (z0 - z1) == pytest.approx(3.0 * (clock.now - t0), abs=0.6)
     clock.sleep(1.0)
     assert c.world.hand_pose.position[2] == pytest.approx(z1, abs=1e-9)
+
+
+def test_the_heads_pose_never_reaches_the_modules():
+    """The seam (§3.3): through the device protocols the head offers motions, joint readings relative to
+    its start (pan, tilt) and nothing of where it is; the ground motions return pixels and mm as told."""
+    c = cell(3)
+    ctx = strict(c)
+    h = ctx.head_of()
+    for secret in ("truth", "belief", "eye", "locations", "start_draw", "geometry", "fixation", "_truth"):
+        with pytest.raises(AttributeError):
+            getattr(h, secret)
+    for secret in ("lens", "_optics", "_renderer"):
+        with pytest.raises(AttributeError):
+            getattr(ctx.camera("left"), secret)
+    r = ctx.call("head-horizontal", 40.0)
+    fields = {**vars(r), **vars(r.centred)}
+    assert set(fields) == {"moved", "steps", "centred", "moves", "first", "last", "gain", "look"}
+    assert r.moved == 40.0                                  # what it was told, not where it is
+    assert all(v is None or set(vars(v)) == {"centroid", "area", "shapes"} for v in r.centred.look.sights.values())
