@@ -16,7 +16,9 @@ from somass.modules.single.design import FAMILY, PROBE_CLEAR, PROBE_STEP
 from somass.modules.single.pictures import rig
 from somass.registry import ModuleFailure, behaviour, param
 
-PROBE_DEPTH = 12.0      #: mm below the top the fingers may go looking for it
+#: mm below the top the fingers may go looking for it: past TOUCH_TOL, so a touch off the face reads as one
+PROBE_DEPTH = 8.0
+FEEL_TRAVEL = 40.0      #: mm/s: the hand's moves between touches, the fingers above the top (nothing watches them)
 TOUCH_TOL = 5.0         #: mm: a touch this close to the top's height is the top
 MAX_STEP_IN = 72.0      #: mm: the furthest hand-move-down-close steps towards the camera
 #: mm: the furthest hand-move-down-close looks along the camera's edge, each way: the ell's top cube is up to
@@ -34,17 +36,34 @@ EDGE_SEARCH = 8.0
 #: camera's edge was not this face's (a location a cube off is a named failure, not an answer)
 EDGE_REACH = 24.0
 EDGE_RES = 0.5          #: mm: hand-feel-edge halves the interval until it is this short (the gaps are 2 mm)
-#: mm either side of the hand's middle, along its y axis, that hand-feel-parallel feels the far edge: the
-#: closed fingers' footprint (the finger thickness either side, 8 mm) then reaches 14 mm from the middle, on
-#: the grasped cube's 30 mm face
+#: mm either side of the hand's middle, along its y axis, that hand-feel-parallel feels the far edge.  A
+#: touch reads the edge's furthest point under the closed fingers' footprint (the finger thickness either
+#: side, 8 mm), so the two footprints must not overlap (at 6 mm both read a corner between them: default
+#: seed 1's fork2, 36° off, read as parallel); at 9 mm they reach 17 mm from the middle, past the 30 mm
+#: face's side, so a turned edge is felt again from the face's middle
 SIDE = 9.0
 SIDE_SEARCH = 4.0       #: mm either side of the first touch's edge that the second is looked for at first
-SIDE_RES = 0.25         #: mm: each side's edge to this, so the felt direction is good to about 1.2°
+SIDE_RES = 0.25         #: mm: each side's edge to this, so the felt direction is good to about 0.8°
 #: degrees: a hand turned less than this from the felt edge is left; more, and it turns by what it felt (the
 #: thesis's reach was within 5.3°, figure 4-14; zpick's single snap squares a part the hand is turned from
-#: about its jaw contact, which moves it along the hand's x: seed 7's zed, 20° off, was put 3.7 mm out)
-PARALLEL_TOL = 3.0
-TURNS = 6               #: hand-feel-parallel turns at most this many times before it fails by name
+#: about its jaw contact, which moves it along the hand's x: seed 7's zed, 20° off, was put 3.7 mm out).
+#: 3° let a test's hand stop 3.8° off (the footprint past the face's side reads the edge short)
+PARALLEL_TOL = 2.0
+TURNS = 6               #: hand-feel-parallel turns at most this many times (each takes 60-90 % of the error)
+
+
+def _move(ctx, dx: float, dy: float, dz: float) -> None:
+    """A move between touches, the fingers clear of the top: at FEEL_TRAVEL, and waits.  The descents that
+    feel (touch) stay at reach's speed."""
+    hand = ctx.hand()
+    speed = hand.speed
+    if dz >= 0.0:
+        hand.speed = max(speed, FEEL_TRAVEL)        # across or up; down stays slow: it may meet something
+    try:
+        ctx.call("hand-move", float(dx), float(dy), float(dz))
+        hand.wait()
+    finally:
+        hand.speed = speed
 
 
 def touch(ctx, top: float) -> float:
@@ -101,7 +120,7 @@ def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> Landing:
     gripper.wait()
     start = hand.here()
     above = level + PROBE_CLEAR
-    ctx.call("hand-move", 0.0, 0.0, above - start.position[2])
+    _move(ctx, 0.0, 0.0, above - start.position[2])
     hand.wait()
     stepped = 0.0
     try:
@@ -114,9 +133,9 @@ def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> Landing:
                 return Landing(stepped, 0.0)
             if stepped >= MAX_STEP_IN:
                 break
-            ctx.call("hand-move", 0.0, 0.0, above - z)
+            _move(ctx, 0.0, 0.0, above - z)
             hand.wait()
-            ctx.call("hand-move", float(inward[0]) * STEP_IN, float(inward[1]) * STEP_IN, 0.0)
+            _move(ctx, float(inward[0]) * STEP_IN, float(inward[1]) * STEP_IN, 0.0)
             hand.wait()
             stepped += STEP_IN
         along = np.array([-float(inward[1]), float(inward[0])])
@@ -125,10 +144,10 @@ def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> Landing:
             for side in (1.0, -1.0):
                 for step_in in (0.0, STEP_IN):
                     goal = origin + side * k * STEP_IN * along + step_in * np.asarray(inward, float)
-                    ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+                    _move(ctx, 0.0, 0.0, above - hand.here().position[2])
                     hand.wait()
                     d = goal - np.asarray(hand.here().position[:2])
-                    ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+                    _move(ctx, float(d[0]), float(d[1]), 0.0)
                     hand.wait()
                     z = touch(ctx, top)
                     if abs(z - level) < TOUCH_TOL:
@@ -136,7 +155,7 @@ def hand_move_down_close(ctx, top: float, inward: np.ndarray) -> Landing:
         raise ModuleFailure("hand-move-down-close", f"no top face within {MAX_STEP_IN:.0f} mm towards the camera "
                                                     f"or {ALONG_REACH:.0f} mm along the edge")
     finally:
-        ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+        _move(ctx, 0.0, 0.0, above - hand.here().position[2])
         hand.wait()
         gripper.open()
         gripper.wait()
@@ -170,18 +189,18 @@ def feel_sides(ctx, top: float, across: np.ndarray) -> tuple[float, float] | Non
             n = 0
             while n * PROBE_STEP <= FEEL_REACH * ctx.cube:
                 z = touch(ctx, top)
-                ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+                _move(ctx, 0.0, 0.0, above - hand.here().position[2])
                 hand.wait()
                 if z < top + tip_length / 2.0 - TOUCH_TOL:
                     break
-                ctx.call("hand-move", *(sign * PROBE_STEP * across), 0.0)
+                _move(ctx, *(sign * PROBE_STEP * across), 0.0)
                 hand.wait()
                 n += 1
             if n == 0:
                 return None
             ends.append(sign * ((n - 0.5) * PROBE_STEP - finger_thickness))
             back = start - np.asarray(hand.here().position[:2])
-            ctx.call("hand-move", float(back[0]), float(back[1]), 0.0)
+            _move(ctx, float(back[0]), float(back[1]), 0.0)
             hand.wait()
     finally:
         gripper.open()
@@ -232,7 +251,7 @@ def hand_feel_edge(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -> np
 
 def _lift_and_open(ctx, top: float) -> None:
     hand, gripper, _, _ = rig(ctx)
-    ctx.call("hand-move", 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
+    _move(ctx, 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
     hand.wait()
     gripper.open()
     gripper.wait()
@@ -253,10 +272,10 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
 
     def on(w: float) -> bool:
         """A touch with the footprint's near side at *w* mm beyond *base*: on the face?"""
-        ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+        _move(ctx, 0.0, 0.0, above - hand.here().position[2])
         hand.wait()
         d = base + (w + shape.finger_width / 2.0) * outward - np.asarray(hand.here().position[:2])
-        ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+        _move(ctx, float(d[0]), float(d[1]), 0.0)
         hand.wait()
         z = touch(ctx, top)
         if z > level + TOUCH_TOL:
@@ -288,7 +307,7 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
             lo = mid
         else:
             hi = mid
-    ctx.call("hand-move", 0.0, 0.0, above - hand.here().position[2])
+    _move(ctx, 0.0, 0.0, above - hand.here().position[2])
     hand.wait()
     return 0.5 * (lo + hi)
 
@@ -309,7 +328,7 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
               "touched something well above the part's top",
               "the hand is still turned from the edge it feels after 3 turns"),
     requires=("hand-empty",),
-    knows=("threshold: the hand parallel to the felt edge within 3°", "size: the edge felt 6 mm either side of the middle"),
+    knows=("threshold: the hand parallel to the felt edge within 2°", "size: the edge felt 9 mm either side of the middle"),
     senses=("z-force",), coupling=("closed-loop", "each touch, and each turn", "the felt edge is parallel to the jaws"),
     section="beyond the thesis: hand-rotate-to-parallel (§4.4.2) checked by touch, §3.3, §7.2",
     family=FAMILY, level="ground",
@@ -327,8 +346,7 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
     hand, gripper, _, _ = rig(ctx)
     base = np.asarray(edge, float)
     sign = 1.0 if float(np.asarray(outward, float) @ sv.hand_axes(hand.here().yaw)[0]) > 0 else -1.0
-    ax, ay = sv.hand_axes(hand.here().yaw)
-    middle = _face_middle(ctx, top, base - 0.5 * ctx.cube * sign * ax, ay)
+    middle = None           # the face's middle, felt only once the camera's edge proved turned
     turned, turns = 0.0, 0
     gripper.close()
     gripper.wait()
@@ -336,17 +354,23 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
         while True:
             ax, ay = sv.hand_axes(hand.here().yaw)
             out = sign * ax
-            # the two touches either side of the face's middle, on the line through the edge point
-            mid = base + float((middle - base) @ ay) * ay
+            # the two touches either side of the camera's point, or of the face's middle once it is felt
+            mid = base if middle is None else base + float((middle - base) @ ay) * ay
             w1 = crossing(ctx, top, out, mid + SIDE * ay, "hand-feel-parallel", res=SIDE_RES)
             w2 = w1 + crossing(ctx, top, out, mid - SIDE * ay + w1 * out, "hand-feel-parallel",
                                search=SIDE_SEARCH, res=SIDE_RES)
-            felt = mid + 0.5 * (w1 + w2) * out            # the edge's point across from the face's middle
+            felt = mid + 0.5 * (w1 + w2) * out            # the edge's point across from *mid*
             angle = math.degrees(math.atan2(-sign * (w1 - w2), 2.0 * SIDE))
             # the edge's point on the line through the camera's point, across the edge (reach's lateral place)
             base = felt + float((base - felt) @ ay) * ay
             if abs(angle) < PARALLEL_TOL:
                 break
+            if middle is None:
+                # a touch beyond the face's side reads its corner, not the edge: feel again from the middle
+                middle = _face_middle(ctx, top, felt - 0.5 * ctx.cube * out, ay)
+                gripper.close()
+                gripper.wait()
+                continue
             if turns == TURNS:
                 raise ModuleFailure("hand-feel-parallel", f"the hand is still turned {angle:.0f}° from the edge it "
                                                           f"feels after {TURNS} turns")
@@ -368,10 +392,10 @@ def _face_middle(ctx, top: float, inside: np.ndarray, across: np.ndarray) -> np.
     inside the camera's far edge), so that hand-feel-parallel's two touches either side of it stay on the
     face; *inside* itself if the fingers are not on the face there."""
     hand = ctx.hand()
-    ctx.call("hand-move", 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
+    _move(ctx, 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
     hand.wait()
     d = inside - np.asarray(hand.here().position[:2])
-    ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+    _move(ctx, float(d[0]), float(d[1]), 0.0)
     hand.wait()
     side = feel_across(ctx, top, across)
     return inside if side is None else inside + side * across
@@ -384,10 +408,10 @@ def _within_face(ctx, top: float, edge: np.ndarray, out: np.ndarray, across: np.
     """
     hand = ctx.hand()
     inside = edge - 0.5 * ctx.cube * out
-    ctx.call("hand-move", 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
+    _move(ctx, 0.0, 0.0, top + ctx.hand_shape.tip_length / 2.0 + PROBE_CLEAR - hand.here().position[2])
     hand.wait()
     d = inside - np.asarray(hand.here().position[:2])
-    ctx.call("hand-move", float(d[0]), float(d[1]), 0.0)
+    _move(ctx, float(d[0]), float(d[1]), 0.0)
     hand.wait()
     sides = feel_sides(ctx, top, across)
     if sides is None:
