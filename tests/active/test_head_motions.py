@@ -22,8 +22,9 @@ from somass.devices import Camera, CameraHead, Cell
 from somass.geometry import Transform
 from somass.modules.active.head_centre import Centred
 from somass.modules.active.head_design import CENTRE_TOL
-from somass.modules.active.head_look import look
+from somass.modules.active.head_look import Sight, look
 from somass.modules.active.head_steps import Stepped
+from somass.modules.stereo.seeing import wood_blobs
 from somass.registry import ModuleFailure
 
 CELL = "plans/cells/active.toml"
@@ -272,3 +273,29 @@ def test_the_heads_pose_never_reaches_the_modules():
     assert set(fields) == {"moved", "steps", "centred", "moves", "first", "last", "gain", "look"}
     assert r.moved == 40.0                                  # what it was told, not where it is
     assert all(v is None or set(vars(v)) == {"centroid", "area", "shapes"} for v in r.centred.look.sights.values())
+
+
+class Leftmost:
+    """A focus on one block: the leftmost wooden shape each camera sees (chapter 5 pairs blocks left to right)."""
+
+    def locate(self, camera, bgr):
+        blobs = wood_blobs(bgr)
+        if not blobs:
+            return None
+        b = min(blobs, key=lambda b: b.centroid[0])
+        return Sight(b.centroid, float(b.area), 1)
+
+
+def test_head_centre_on_centres_the_callers_target():
+    c = cell(3)
+    h = head(c)
+    ctx = strict(c)
+    r = ctx.call("head-centre-on", Leftmost())
+    assert math.hypot(*r.last) <= CENTRE_TOL * 512
+    # the truth: the line of sight passes through one block, not between them
+    misses = sorted(miss(h.truth, (p.x, p.y, p.z)) for p in c.world.parts.values())
+    assert misses[0] < 12.0 and misses[1] > 30.0
+    with pytest.raises(ModuleFailure, match="^head-centre-on: no object in view"):
+        h.rotate(70.0, 0.0)
+        h.wait()
+        ctx.call("head-centre-on", Leftmost())

@@ -24,7 +24,7 @@ import numpy as np
 
 from somass.modules.active.head_design import (CENTRE_TOL, CENTRE_TRIES, FAMILY, GAIN_MIN_TURN, GAIN_RANGE, MAX_TURN,
                                                PX_PER_DEG)
-from somass.modules.active.head_look import Look, look
+from somass.modules.active.head_look import Focus, Look, look
 from somass.registry import ModuleFailure, behaviour
 
 
@@ -49,9 +49,9 @@ def refine(gain: float, turn: np.ndarray, shift: np.ndarray) -> float:
     return gain if not np.isfinite(g) else float(min(max(g, lo), hi))
 
 
-def centre(ctx, name: str = "head-centre") -> Centred:
-    """The loop of head-centre (*name* says who fails, for the modules that run it on their own looks)."""
-    seen = look(ctx)
+def centre(ctx, name: str = "head-centre", focus: Focus | None = None) -> Centred:
+    """The loop of head-centre on *focus* (None: the aggregate); *name* is the module that fails."""
+    seen = look(ctx, focus=focus)
     e = seen.error()
     if e is None:
         raise ModuleFailure(name, "no object in view of either camera")
@@ -65,7 +65,7 @@ def centre(ctx, name: str = "head-centre") -> Centred:
             break
         turn = np.clip(e / gain, -MAX_TURN, MAX_TURN)
         ctx.call("head-rotate", float(turn[0]), float(turn[1]))
-        seen = look(ctx)
+        seen = look(ctx, focus=focus)
         e1 = seen.error()
         if e1 is None:
             raise ModuleFailure(name, f"lost the target after turning ({turn[0]:.1f}°, {turn[1]:.1f}°)")

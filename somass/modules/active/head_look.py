@@ -12,6 +12,7 @@ grabbed through the devices; it moves nothing.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -65,12 +66,32 @@ def sight(bgr: np.ndarray) -> Sight | None:
     return Sight((float(m[0]), float(m[1])), float(a.sum()), len(blobs))
 
 
-def look(ctx, cameras=CAMERAS) -> Look:
-    """Grab a colour frame from each of *cameras* and see the target in each."""
+class Focus(Protocol):
+    """What the head is to keep in view: where it is in one camera's colour frame, or None if not there.
+
+    A module that wants the head on something else than the aggregate (the
+    block in the hand, the shape most like the last one, §6.8) passes its own
+    to ``head-centre-on``.
+    """
+
+    def locate(self, camera: str, bgr: np.ndarray) -> Sight | None: ...
+
+
+@dataclass(frozen=True)
+class Aggregate:
+    """The default focus: every wooden shape, their area-weighted centroid (§6.8)."""
+
+    def locate(self, camera: str, bgr: np.ndarray) -> Sight | None:
+        return sight(bgr)
+
+
+def look(ctx, cameras=CAMERAS, focus: Focus | None = None) -> Look:
+    """Grab a colour frame from each of *cameras* and see the target (*focus*, or the aggregate) in each."""
+    f = focus if focus is not None else Aggregate()
     sights: dict[str, Sight | None] = {}
     size = None
     for name in cameras:
         cam = ctx.camera(name)
         size = tuple(cam.size)
-        sights[name] = sight(cam.grab(colour=True))
+        sights[name] = f.locate(name, cam.grab(colour=True))
     return Look(sights, size)   # type: ignore[arg-type]
