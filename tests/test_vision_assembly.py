@@ -31,13 +31,12 @@ def fake_result(figure: str, seed: int) -> dict:
 class FakeRunner:
     def __init__(self, plans):
         self.figure_of = {plan: fig for fig, (plan, _) in plans.items()}
-        self.calls: list[tuple[str, list[int]]] = []
+        self.calls: list[list[tuple[str, int]]] = []
 
-    def __call__(self, plan, shape, seeds, on_result):
-        fig = self.figure_of[plan]
-        self.calls.append((fig, list(seeds)))
-        for s in reversed(list(seeds)):        # a pool returns in any order
-            on_result(s, fake_result(fig, s))
+    def __call__(self, runs, on_result):
+        self.calls.append([(self.figure_of[plan], seed) for seed, plan in runs])
+        for seed, plan in reversed(list(runs)):        # a pool returns in any order
+            on_result(seed, fake_result(self.figure_of[plan], seed))
 
 
 PLANS = {f: (f"/p/{f}.txt", f"/s/{f}.shape") for f in ("chair", "bathtub", "bench")}
@@ -65,8 +64,10 @@ def test_summary_counts_the_interval_and_the_taxonomy():
     assert s["seeds"] == [1000, 1020]
     assert s["thesis"] == {"runs": 12, "verified": 12, "plans": 6}
     assert sorted(t.index for t in seen) == list(range(21))          # every trial reported as it finished
-    assert [fig for fig, _ in runner.calls] == ["chair", "bathtub", "bench"]
-    assert runner.calls[0][1] == [1000, 1003, 1006, 1009, 1012, 1015, 1018]
+    # one series, in the experiment's order (a stopped experiment has done a prefix), the figures in turn
+    assert len(runner.calls) == 1
+    assert runner.calls[0][:4] == [("chair", 1000), ("bathtub", 1001), ("bench", 1002), ("chair", 1003)]
+    assert [seed for _, seed in runner.calls[0]] == list(range(1000, 1021))
     assert [t.figure for t in rep.trials[:4]] == ["chair", "bathtub", "bench", "chair"]
 
 
@@ -75,17 +76,22 @@ def test_trials_already_done_are_not_run_again():
     runner = FakeRunner(PLANS)
     done = {t.index: t for t in first.trials[:4]}
     again = va.run(PLANS, 6, 1000, runner, done=done)
-    assert runner.calls == [("bathtub", [1004]), ("bench", [1005])]
+    assert runner.calls == [[("bathtub", 1004), ("bench", 1005)]]
     assert again.summary() == first.summary()
 
 
 def test_a_runner_that_loses_a_seed_is_an_error_not_a_count():
-    def lossy(plan, shape, seeds, on_result):
-        for s in list(seeds)[1:]:
-            on_result(s, fake_result("chair", s))
+    def lossy(runs, on_result):
+        for seed, _ in list(runs)[1:]:
+            on_result(seed, fake_result("chair", seed))
 
     with pytest.raises(ValueError, match="no result for seeds"):
         va.run(PLANS, 3, 1000, lossy)
+
+
+def test_seed_trial_runs_each_seed_with_its_own_series():
+    spec = {"by_seed": {"7": {"plan": "a.txt"}, "8": {"plan": "b.txt"}}}
+    assert va.seed_trial(lambda sp, seed: {"plan": sp["plan"], "seed": seed}, spec, 8) == {"plan": "b.txt", "seed": 8}
 
 
 def test_table_stands_beside_the_thesis():
@@ -106,20 +112,23 @@ def test_bad_input_is_a_message_not_a_traceback(args, message):
     assert message in r.output and "Traceback" not in r.output
 
 
-def test_one_chair_by_reach_counted_and_resumed(tmp_path):
-    """One real assembly (the chair by reach, seed 1000); the second run finds it in the database."""
+def test_two_figures_by_reach_in_a_pool_counted_and_resumed(tmp_path):
+    """Two real assemblies (the chair, seed 1000; the bathtub, seed 1001) in a pool of two workers;
+    the second run finds both in the database and runs nothing."""
     db = str(tmp_path / "va.sqlite")
-    args = ["experiment", "vision-assembly", "--plans", "1", "-n", "1", "--json", "--db", db]
+    args = ["experiment", "vision-assembly", "--plans", "2", "-n", "2", "--workers", "2", "--json", "--db", db]
     r = CliRunner().invoke(cli, args)
     lines = r.stdout.strip().splitlines()
-    trial, summary = json.loads(lines[-2]), json.loads(lines[-1])
-    assert (trial["figure"], trial["seed"], trial["index"]) == ("chair", 1000, 0)
-    assert summary["n"] == 1 and summary["verified"] == int(trial["verified"])
-    assert summary["interval"] == [round(x, 4) for x in wilson(summary["verified"], 1)]
-    assert r.exit_code == (0 if trial["verified"] else 1), r.output[-1500:]
-    if not trial["verified"]:
-        assert summary["failures"][0]["seeds"] == [1000] and summary["failures"][0]["module"]
-    assert trial["sim_time_s"] > 0
+    trials, summary = [json.loads(x) for x in lines[-3:-1]], json.loads(lines[-1])
+    assert [(t["index"], t["figure"], t["seed"]) for t in trials] == [(0, "chair", 1000), (1, "bathtub", 1001)]
+    k = sum(t["verified"] for t in trials)
+    assert summary["n"] == 2 and summary["verified"] == k
+    assert summary["interval"] == [round(x, 4) for x in wilson(k, 2)]
+    assert summary["figures"] == {t["figure"]: {"runs": 1, "verified": int(t["verified"])} for t in trials}
+    assert sorted(s for g in summary["failures"] for s in g["seeds"]) == [t["seed"] for t in trials
+                                                                          if not t["verified"]]
+    assert r.exit_code == (0 if k == 2 else 1), r.output[-1500:]
+    assert all(t["sim_time_s"] > 0 for t in trials)
     again = CliRunner().invoke(cli, args)
-    assert "chair seed 1000" not in again.stderr          # nothing ran: it was stored
+    assert "seed 100" not in again.stderr          # nothing ran: both were stored
     assert again.stdout.strip().splitlines()[-1] == lines[-1]

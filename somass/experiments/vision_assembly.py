@@ -40,9 +40,18 @@ DISTURBANCE = (30.0, 15.0)
 #: The first seed of the series by default: the seeds no module was tuned on (diagnosis used 0-999).
 FIRST_SEED = 1000
 
-#: Runs one plan: (plan path, shape path, seeds, on_result) calls on_result(seed, the run's JSON summary)
-#: for each seed as its run finishes (in any order).
-RunSeries = Callable[[str, str, Sequence[int], Callable[[int, dict], None]], None]
+#: Runs assemblies: (the (seed, plan path) of each, in order; on_result) calls on_result(seed, the run's JSON
+#: summary) for each as its run finishes (in any order).  Seeds are distinct (assembly i has seed S + i).
+RunSeries = Callable[[Sequence[tuple[int, str]], Callable[[int, dict], None]], None]
+
+
+def seed_trial(trial: Callable[[dict, int], dict], spec: dict, seed: int) -> dict:
+    """One assembly of a mixed series: *spec* holds each seed's own series (``spec["by_seed"][str(seed)]``).
+
+    Module-level, so ``functools.partial(seed_trial, trial)`` goes to a pool worker by reference: one pool
+    runs every figure in the experiment's order, and a stopped experiment has done a prefix of it.
+    """
+    return trial(spec["by_seed"][str(seed)], seed)
 
 
 @dataclass(frozen=True)
@@ -114,34 +123,31 @@ def run(plans: Mapping[str, tuple[str, str]], n: int, first_seed: int, run_serie
         done: Mapping[int, Trial] | None = None, on_trial: Callable[[Trial], None] | None = None) -> Report:
     """Run *n* trials over *plans* (figure -> (plan path, shape path), in the order to use them).
 
-    *done* holds trials already stored (by index), which are not run again;
-    *on_trial* is called with each new trial as soon as it finishes (so a stored
-    series resumes from the last finished assembly, not the last finished figure).
+    The assemblies are handed to *run_series* in index order, the figures in
+    turn, so an experiment stopped early has done about its first assemblies
+    (``-n K`` with the same database then reports those).  *done* holds trials
+    already stored (by index), which are not run again; *on_trial* is called
+    with each new trial as soon as it finishes.
     """
     figures = tuple(plans)
     if not figures:
         raise ValueError("no figures to assemble")
-    todo: dict[str, list[tuple[int, int]]] = defaultdict(list)
     trials: dict[int, Trial] = dict(done or {})
-    for i, fig, seed in schedule(figures, n, first_seed):
-        if i not in trials:
-            todo[fig].append((i, seed))
-    for fig in figures:
-        if not todo[fig]:
-            continue
-        plan, shape = plans[fig]
-        index = {seed: i for i, seed in todo[fig]}
+    todo = [(i, fig, seed) for i, fig, seed in schedule(figures, n, first_seed) if i not in trials]
+    which = {seed: (i, fig) for i, fig, seed in todo}
 
-        def finished(seed: int, result: dict, fig: str = fig, index: dict[int, int] = index) -> None:
-            t = trial_from_result(index[seed], fig, seed, result)
-            trials[t.index] = t
-            if on_trial is not None:
-                on_trial(t)
+    def finished(seed: int, result: dict) -> None:
+        i, fig = which[seed]
+        t = trial_from_result(i, fig, seed, result)
+        trials[i] = t
+        if on_trial is not None:
+            on_trial(t)
 
-        run_series(plan, shape, [s for _, s in todo[fig]], finished)
-        missing = [seed for seed in index if index[seed] not in trials]
-        if missing:
-            raise ValueError(f"{fig}: no result for seeds {missing}")
+    if todo:
+        run_series([(seed, plans[fig][0]) for _, fig, seed in todo], finished)
+    missing = [seed for i, _, seed in todo if i not in trials]
+    if missing:
+        raise ValueError(f"no result for seeds {missing}")
     return Report(tuple(trials[i] for i in range(n)), figures)
 
 
@@ -184,6 +190,7 @@ def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], 
     *trial* is ``somass.cli.trial_run`` (one run's JSON summary; module-level, so a pool worker gets it by
     reference).  With *db*, each assembly is stored as it finishes and a second run resumes.
     """
+    import functools
     import shutil
     import tempfile
 
@@ -209,11 +216,13 @@ def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], 
             key = store.add_experiment("vision-assembly", params, project_version())
             done = {i: Trial(**d) for i, d in store.experiment_trials(key).items() if i < n}
 
-        def run_series(plan: str, shape: str, seeds: Sequence[int], on_result: Callable[[int, dict], None]) -> None:
-            # scored by the plan's somass-target header: each part in its own cells (less its pads), which is
-            # stricter than --shape's "the parts fill the figure"
-            spec = {"plan": plan, "cell": cell_path, "disturbance": list(DISTURBANCE)}
-            engine.run(spec, list(seeds), trial, on_result, workers=workers)
+        def run_series(runs: Sequence[tuple[int, str]], on_result: Callable[[int, dict], None]) -> None:
+            # scored by each plan's somass-target header: every part in its own cells (less its pads), which
+            # is stricter than --shape's "the parts fill the figure"
+            spec = {"by_seed": {str(seed): {"plan": plan, "cell": cell_path, "disturbance": list(DISTURBANCE)}
+                                for seed, plan in runs}}
+            engine.run(spec, [seed for seed, _ in runs], functools.partial(seed_trial, trial), on_result,
+                       workers=workers)
 
         def on_trial(t: Trial) -> None:
             if store is not None:
