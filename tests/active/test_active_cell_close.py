@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from sim.cell import build
+from sim.cellfile import load
 from sim.head import Aim
 from somass.geometry import Transform
 from somass.modules.single.views import white
@@ -57,9 +58,14 @@ def cast(cam, solids, us, vs) -> tuple[np.ndarray, np.ndarray]:
     return mat.reshape(np.shape(us)), up.reshape(np.shape(us))
 
 
-def held_over(seed: int, gap: float):
-    """The cell with b2 in the hand, parallel to b1 and about *gap* mm above it (set from the truth), and the true gap."""
-    c = build(CELL, seed)
+def held_over(seed: int, gap: float, shift: float = 0.0, physics: dict | None = None):
+    """The cell with b2 in the hand, parallel to b1 and about *gap* mm above it (set from the truth), and the true gap.
+
+    *shift* puts b2 that many mm off b1's centre along b1's own x axis; *physics* replaces the cell's
+    ``[physics]`` table.
+    """
+    spec = load(CELL)
+    c = build(spec if physics is None else spec.with_tables(physics=physics), seed)
     arm, g, w = c.devices.hand, c.devices.gripper, c.world
     p, b = w.parts["b2"], w.parts["b1"]
     arm.move_to(Transform.xyz_rz(p.x, p.y, 80.0, p.yaw + 90.0))
@@ -75,7 +81,8 @@ def held_over(seed: int, gap: float):
         hp = w.part_pose("b2")
         turn = (b.yaw - hp.yaw + 45.0) % 90.0 - 45.0
         x, y, z = hp.position
-        arm.move(b.x - x, b.y - y, (b.z + b.cube / 2 + gap + w.parts["b2"].cube / 2) - z)
+        ux, uy = math.cos(math.radians(b.yaw)), math.sin(math.radians(b.yaw))
+        arm.move(b.x + shift * ux - x, b.y + shift * uy - y, (b.z + b.cube / 2 + gap + w.parts["b2"].cube / 2) - z)
         arm.wait()
         if abs(turn) > 0.05:
             arm.rotate(turn)
@@ -211,32 +218,44 @@ def test_edges_are_sharp_up_close(seed, gap, side, distance):
         assert len(inside) <= 2
 
 
-@pytest.mark.parametrize("seed", [3, 8])
-def test_a_block_on_a_block_rides_with_it(seed):
-    """Released onto b1, b2 rests on it; pushed by the fingers, b1 carries b2 along (support friction)."""
-    c, _ = held_over(seed, 1.0)
+@pytest.mark.parametrize("seed,mu,rides", [(3, None, True), (8, None, True), (3, 0.0, False)])
+def test_a_block_on_a_block_rides_with_it(seed, mu, rides):
+    """Released onto b1, b2 rests on it; b1 pushed, b2 rides along on it (support friction, sim/support.py).
+
+    b2 rests 8 mm off b1's centre away from the push, so the fingers pushing b1's face never touch it:
+    only its friction to b1 can carry it.  The RTX's hand moves at its joints' 30°/s, some 130 mm/s
+    here, so b1 starts at once and b2 slips until friction (μ 0.3) has it up to speed:
+    v²/(2μg) ≈ 3 mm.  Without friction between parts (μ 0) b2 stays where it was until the fingers,
+    having pushed b1 8 mm under it, meet its face too.
+    """
+    physics = None if mu is None else {"level": 40.0, "mu_part": mu}
+    c, _ = held_over(seed, 1.0, shift=8.0, physics=physics)
     w, arm, grip = c.world, c.devices.hand, c.devices.gripper
     grip.open()
     grip.wait()
     b1, b2 = w.parts["b1"], w.parts["b2"]
     assert w.held is None and b2.bottom == pytest.approx(b1.top, abs=0.01)
-    rel = np.array([b2.x - b1.x, b2.y - b1.y])
-    assert np.hypot(*rel) < 2.0
+    u = np.array([math.cos(math.radians(b1.yaw)), math.sin(math.radians(b1.yaw))])
+    assert abs((b2.x - b1.x, b2.y - b1.y) @ u - 8.0) < 1.5
     arm.move(0.0, 0.0, 80.0)
     arm.wait()
-    start = np.array([b1.x, b1.y])
-    # the closed fingers come down beside b1, at its height, and push it 60 mm along +x at 20 mm/s
-    arm.move_to(Transform.xyz_rz(b1.x - 70.0, b1.y, 120.0, 0.0))
+    start1, start2 = np.array([b1.x, b1.y]), np.array([b2.x, b2.y])
+    # the closed fingers come down 70 mm behind b1's -x face, at its height, and push it along its x
+    behind = start1 - 70.0 * u
+    arm.move_to(Transform.xyz_rz(float(behind[0]), float(behind[1]), 120.0, b1.yaw))
     arm.wait()
     grip.close()
     grip.wait()
-    arm.move_to(Transform.xyz_rz(b1.x - 70.0, b1.y, 20.0, 0.0))
+    arm.move_to(Transform.xyz_rz(float(behind[0]), float(behind[1]), 20.0, b1.yaw))
     arm.wait()
-    arm.speed = 20.0
-    arm.move(60.0, 0.0, 0.0)
+    arm.move(*(60.0 * u), 0.0)
     arm.wait()
-    moved = np.array([b1.x, b1.y]) - start
-    assert moved[0] > 15.0                                          # b1 was pushed
-    assert b2.bottom == pytest.approx(b1.top, abs=0.01)            # b2 is still on it
-    assert np.linalg.norm(np.array([b2.x - b1.x, b2.y - b1.y]) - rel) < 1.0   # and rode with it
+    pushed = (np.array([b1.x, b1.y]) - start1) @ u
+    carried = (np.array([b2.x, b2.y]) - start2) @ u
+    assert pushed > 10.0                                            # b1 was pushed
     assert not [e for e in w.events if e.kind == "topple"]
+    if rides:
+        assert b2.bottom == pytest.approx(b1.top, abs=0.01)        # b2 is still on it
+        assert pushed - 4.0 < carried <= pushed + 0.1               # and rode with it, but for the start's slip
+    else:                   # left behind until the fingers, having pushed b1 8 mm under it, meet it too
+        assert carried < pushed - 7.0
