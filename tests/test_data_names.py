@@ -24,7 +24,7 @@ SHAPES = sorted(data.items("shape"))
 CELLS = sorted(data.items("cell"))
 #: Chapter 5's stereo cell and its plan go only with each other: the cell has no b1.get ... b7.get and
 #: its arm is the RTX in motor coordinates; the plan needs the cell's place and view (docs/stereo.md).
-STEREO = {"stack-blocks": "stereo"}
+STEREO = {"stack-blocks": "stereo", "stack-two-blocks": "active"}
 PLANS4 = [p for p in PLANS if p not in STEREO]
 CELLS4 = [c for c in CELLS if c not in STEREO.values()]
 
@@ -46,9 +46,9 @@ def invoke(*args):
 
 def test_the_bundle_is_what_the_checkout_ships():
     root = Path(__file__).resolve().parents[1] / "plans"
-    assert PLANS == ["chair", "plan56", "plan56-reach", "stack-blocks"]
+    assert PLANS == ["chair", "plan56", "plan56-reach", "stack-blocks", "stack-two-blocks"]
     assert SHAPES == sorted(p.stem for p in (root / "shapes").glob("*.shape"))
-    assert CELLS == ["default", "reach", "stereo"]
+    assert CELLS == ["active", "default", "reach", "stereo", "stereo-triangles"]
     assert data.default_cell().name == "default.toml"
     assert data.plan_entry(data.items("plan")["plan56"]) == data.PlanEntry(shape="chair", cell="default")
 
