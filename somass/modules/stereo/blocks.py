@@ -26,24 +26,41 @@ from somass.vision.blobs import Blob
 #: pixels: a block found again is within this of where its handle saw it (the blocks do not move until
 #: picked; the image noise is a pixel or two, and the nearest other block is some 60 px away)
 MATCH_RADIUS = 25.0
-#: pixels: farther than MATCH_RADIUS, a blob is still taken for the block out to this, if it is the only one near:
-#: the next nearest is at least AMBIGUITY times as far (a knocked camera shifts every block alike, §9.2; the
-#: blocks lie 85 mm or more apart, some 60 px or more in either image)
-WIDE_RADIUS = 70.0
+#: pixels: farther than MATCH_RADIUS, a blob is still taken for the block out to this, if the shift it implies puts
+#: the handle's other blocks on blobs too (a knocked camera shifts every block alike, §9.2; a 2° knock is some
+#: 35 px at 930 px focal length), or, with no other blocks known, if the next nearest is AMBIGUITY times as far
+WIDE_RADIUS = 100.0
 AMBIGUITY = 2.0
 BLOCKS = 3
 
 
-def find_again(blobs: list[Blob], at) -> Blob | None:
-    """The blob that is the block its handle saw at *at*: the nearest within MATCH_RADIUS, or the only one near."""
+def find_again(blobs: list[Blob], at, scene=()) -> Blob | None:
+    """The blob that is the block its handle saw at *at*: the nearest within MATCH_RADIUS, or else the one a knock
+    explains best.
+
+    A knocked camera shifts every block alike: each blob within WIDE_RADIUS is tried as the block, and the shift it
+    implies is scored by how many of the other blocks of *scene* (where get-three-blocks saw them) it puts on a
+    blob; the most, then the nearest, wins.  With no scene, the only blob near is taken if the next is at least
+    AMBIGUITY times as far.
+    """
     near = nearest(blobs, at, MATCH_RADIUS)
     if near is not None:
         return near
-    by = sorted(blobs, key=lambda b: float(np.hypot(b.centroid[0] - at[0], b.centroid[1] - at[1])))
-    if not by:
+    a = np.asarray(at, dtype=float)
+    cands = [b for b in blobs if float(np.hypot(*(np.asarray(b.centroid) - a))) <= WIDE_RADIUS]
+    if not cands:
         return None
-    d = [float(np.hypot(b.centroid[0] - at[0], b.centroid[1] - at[1])) for b in by[:2]]
-    if d[0] <= WIDE_RADIUS and (len(d) == 1 or d[1] >= AMBIGUITY * d[0]):
+    others = [np.asarray(q, dtype=float) for q in scene if float(np.hypot(*(np.asarray(q) - a))) > 1e-6]
+    if others:
+        def score(b: Blob) -> tuple[int, float]:
+            shift = np.asarray(b.centroid) - a
+            hits = sum(1 for q in others if nearest([x for x in blobs if x is not b], q + shift, MATCH_RADIUS))
+            return (-hits, float(np.hypot(*shift)))
+        return min(cands, key=score)
+    by = sorted(cands, key=lambda b: float(np.hypot(*(np.asarray(b.centroid) - a))))
+    d = [float(np.hypot(*(np.asarray(b.centroid) - a))) for b in sorted(blobs, key=lambda b: float(
+        np.hypot(*(np.asarray(b.centroid) - a))))[:2]]
+    if len(d) == 1 or d[1] >= AMBIGUITY * d[0]:
         return by[0]
     return None
 
@@ -82,8 +99,9 @@ def get_three_blocks_stereo(ctx, b1, b2, b3):
         except ModuleFailure as exc:
             raise ModuleFailure("get-three-blocks-stereo", f"in the {cam} camera: {exc}") from None
     pairs = match(seen[CAMERAS[0]], seen[CAMERAS[1]])
+    scene = {cam: tuple(tuple(pr[i].centroid) for pr in pairs) for i, cam in enumerate(CAMERAS)}
     for k, (ref, (lb, rb)) in enumerate(zip((b1, b2, b3), pairs), start=1):
-        ref.set(BlockHandle(k, {CAMERAS[0]: tuple(lb.centroid), CAMERAS[1]: tuple(rb.centroid)}))
+        ref.set(BlockHandle(k, {CAMERAS[0]: tuple(lb.centroid), CAMERAS[1]: tuple(rb.centroid)}, scene))
 
 
 @behaviour(
@@ -105,7 +123,7 @@ def find_block_stereo(ctx, block: BlockHandle) -> np.ndarray:
     got = frames(ctx)
     seen = {}
     for cam in CAMERAS:
-        b = find_again(wood_blobs(got[cam]), block.seen[cam])
+        b = find_again(wood_blobs(got[cam]), block.seen[cam], block.scene.get(cam, ()))
         if b is None:
             raise ModuleFailure("find-block-stereo", f"block {block.index} is not seen in the {cam} camera "
                                                      "where get-three-blocks saw it")

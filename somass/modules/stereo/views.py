@@ -82,6 +82,9 @@ class BlockHandle(Handle):
 
     index: int                       #: 1, 2, 3 left to right in both images
     seen: dict[str, Pixel]           #: camera -> the block's centroid (pixels)
+    #: camera -> the centroids of all the blocks get-three-blocks saw, itself too: the layout a knocked camera
+    #: shifts as a whole (find-block-stereo matches it)
+    scene: dict[str, tuple[Pixel, ...]] = field(default_factory=dict)
 
     def __repr__(self) -> str:
         return f"<block {self.index} at " + ", ".join(f"{c} ({x:.0f}, {y:.0f})" for c, (x, y) in self.seen.items()) + ">"
