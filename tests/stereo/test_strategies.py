@@ -109,3 +109,29 @@ def test_the_lean_series_is_one_table_with_a_row_per_lean(tmp_path):
 def test_a_bad_lean_is_refused_by_name(lean, says):
     r = CliRunner().invoke(cli, ["experiment", "stereo-stack", "-n", "1", "--lean", lean])
     assert r.exit_code != 0 and says in r.output and "Traceback" not in r.output
+
+
+def _blob(x, y):
+    from somass.vision.blobs import Blob
+    return Blob((float(x), float(y)), 4000, (int(x) - 30, int(y) - 30, 60, 60))
+
+
+@pytest.mark.parametrize("shift", [(0.0, 0.0), (38.0, -21.0), (-33.0, 22.0)])
+def test_a_block_is_found_again_after_its_camera_is_knocked(shift):
+    """The blocks shift alike: the shift that puts the other blocks of the scene on blobs is the knock.
+
+    (Up to half the blocks' spacing: a line of equally spaced blocks shifted by a whole spacing, one of them
+    gone, looks the same as one shifted by none, and the nearer reading is taken.)
+    """
+    from somass.modules.stereo.blocks import find_again
+    scene = ((100.0, 250.0), (180.0, 262.0), (262.0, 270.0))
+    s = np.asarray(shift)
+    blobs = [_blob(*(np.asarray(q) + s)) for q in scene[1:]]          # block 1 already picked
+    got = find_again(blobs, scene[1], scene)
+    assert got is blobs[0]
+    assert find_again(blobs, scene[2], scene) is blobs[1]
+
+
+def test_a_block_farther_than_any_knock_is_not_found():
+    from somass.modules.stereo.blocks import find_again
+    assert find_again([_blob(400.0, 250.0)], (100.0, 250.0), ((100.0, 250.0),)) is None
