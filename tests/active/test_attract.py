@@ -1,0 +1,88 @@
+"""The held block's servo above the other (thesis §6.6): the vertical taken out through J's z column, with and
+without the perspective correction, and the rectified yaw of a cube's bottom edges (figure 6-6)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from somass.modules.active.attract import horizontal
+from somass.modules.active.rotate_block import _wrap90, foreshortening, rectified_yaw
+from somass.modules.active.seeing import Shape
+
+#: A side view's J (x_L, x_R, y_L rows; m1, m2, m3 columns): m3 up moves the image up and, the vertical
+#: leaning in the image (perspective, the column's lean), a little sideways.
+J = np.array([[7.2, 1.0, -0.25],
+              [8.4, 3.3, 0.20],
+              [1.3, 2.2, -1.41]])
+
+
+@pytest.mark.parametrize("move, drop", [((1.5, -0.8), 80.0), ((0.0, 0.0), 120.0), ((-2.0, 1.0), 40.0)])
+def test_the_z_column_takes_out_exactly_the_vertical(move, drop):
+    """x is the image vector from the held block to the table block: a horizontal offset plus a drop."""
+    x = J @ np.array([move[0], move[1], -drop])
+    v = horizontal(J, x, perspective=True)
+    assert v[:2] == pytest.approx(move, abs=1e-9) and v[2] == 0.0
+
+
+@pytest.mark.parametrize("drop", [40.0, 80.0, 120.0])
+def test_without_the_correction_the_lean_of_the_vertical_is_left_in_the_move(drop):
+    """Taking the vertical as the image vertical (orthographic) leaves an error growing with the drop."""
+    x = J @ np.array([0.0, 0.0, -drop])
+    v = horizontal(J, x, perspective=False)
+    err = float(np.hypot(*v[:2]))
+    assert err > 0.5 * drop / 120.0                         # degrees of motor: millimetres of hand motion
+    expected = np.linalg.solve(J[:2, :2], -drop * J[:2, 2])
+    assert v[:2] == pytest.approx(expected, rel=1e-6)
+
+
+def cube_bottom(yaw: float, k: float, side: float = 60.0, at=(200.0, 200.0)) -> Shape:
+    """The outline of a cube's lower half under the affine view (a, b) -> (a, -k b): its lowest corner and
+    the two bottom edges from it, closed above by the vertical edges."""
+    c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+    u1, u2 = np.array([c, -k * s]) * side, np.array([-s, -k * c]) * side
+    low = np.array(at)
+    # the near corner is the lowest: the two bottom edges run up from it
+    if u1[1] > 0:
+        u1 = -u1
+    if u2[1] > 0:
+        u2 = -u2
+    p1, p2 = low + u1, low + u2
+    up = np.array([0.0, -side])
+    poly = np.array([low, p1, p1 + up, p2 + up, p2])
+    cx, cy = poly.mean(axis=0)
+    return Shape((float(cx), float(cy - 10.0)), 1000.0, (0, 0, 1, 1), poly, (1.0, 1.0, 0.0))
+
+
+@pytest.mark.parametrize("yaw, k", [(y, k) for k in (0.3, 0.6) for y in (10.0, 25.0, 40.0, 60.0, 80.0)]
+                         + [(y, 0.8) for y in (25.0, 40.0, 60.0)])
+def test_a_cubes_yaw_is_recovered_from_its_two_bottom_edges(yaw, k):
+    """k = sin of the look down: 0.3-0.8 is 17-53°, the views align-blocks works in.  Looking 53° down at a
+    cube turned 10° from square, one bottom edge looks vertical (next test)."""
+    got, kk = rectified_yaw(cube_bottom(yaw, k))
+    assert kk == pytest.approx(k, abs=0.02)
+    assert abs(_wrap90(got - yaw)) < 0.5 or abs(_wrap90(got + yaw)) < 0.5      # the image's sense of turn
+
+
+def test_equal_image_slopes_are_not_equal_yaws_but_rectified_ones_are():
+    """A held block seen less foreshortened than the table block (it is higher): same yaw, different slopes."""
+    table, held = cube_bottom(30.0, 0.5), cube_bottom(30.0, 0.35)
+    (a0, a1), (b0, b1) = table.outline[:2], held.outline[:2]
+    slope = lambda a, b: math.degrees(math.atan2(b[1] - a[1], b[0] - a[0]))  # noqa: E731
+    assert abs(slope(a0, a1) - slope(b0, b1)) > 4.0
+    assert abs(_wrap90(rectified_yaw(table)[0] - rectified_yaw(held)[0])) < 0.5
+
+
+def test_a_bottom_edge_that_looks_vertical_is_not_taken_for_one():
+    """From high above a bottom edge running towards the camera looks like a vertical edge (within 15°): the
+    cube then shows one bottom edge, which is rectified by the other block's k, or fails by name."""
+    shape = cube_bottom(10.0, 0.9)
+    with pytest.raises(ValueError, match="only one bottom edge"):
+        rectified_yaw(shape)
+    got, k = rectified_yaw(shape, 0.9)
+    assert k == 0.9 and abs(_wrap90(abs(got) - 10.0)) < 0.5
+
+
+def test_the_foreshortening_of_a_square_seen_straight_down_is_one():
+    assert foreshortening(np.array([50.0, 0.0]), np.array([0.0, 50.0])) == pytest.approx(1.0)
