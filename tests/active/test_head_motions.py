@@ -22,7 +22,7 @@ from somass.devices import Camera, CameraHead, Cell
 from somass.geometry import Transform
 from somass.modules.active.head_centre import Centred
 from somass.modules.active.head_design import CENTRE_TOL
-from somass.modules.active.head_look import Sight, look
+from somass.modules.active.head_look import Aggregate, Sight, look
 from somass.modules.active.head_steps import Stepped
 from somass.modules.stereo.seeing import wood_blobs
 from somass.registry import ModuleFailure
@@ -299,3 +299,38 @@ def test_head_centre_on_centres_the_callers_target():
         h.rotate(70.0, 0.0)
         h.wait()
         ctx.call("head-centre-on", Leftmost())
+
+
+class Vanishing:
+    """A focus that finds the blocks' aggregate in the first look only (the target taken away meanwhile)."""
+
+    def __init__(self):
+        self.looks = 0
+
+    def locate(self, camera, bgr):
+        self.looks += 1
+        return Aggregate().locate(camera, bgr) if self.looks <= 2 else None
+
+
+class Running:
+    """A focus that always sees the target 60-260 px right of the middle, wherever the head turns (it never settles)."""
+
+    def __init__(self):
+        self.x = 0.0
+
+    def locate(self, camera, bgr):
+        self.x += 50.0
+        return Sight((255.5 + (self.x % 200.0) + 60.0, 255.5), 1000.0, 1)
+
+
+@pytest.mark.parametrize("focus,words", [
+    (Vanishing, "^head-centre-on: lost the target after turning"),
+    (Running, "^head-centre-on: the target did not settle in the middle of the view in 10 turns"),
+])
+def test_head_centre_fails_by_name(focus, words):
+    c = cell(3)
+    h = head(c)
+    h.rotate(4.0, 2.0)
+    h.wait()
+    with pytest.raises(ModuleFailure, match=words):
+        strict(c).call("head-centre-on", focus())
