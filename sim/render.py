@@ -76,6 +76,8 @@ _UP.setflags(write=False)
 _SLACK = 1e-3
 #: mm: boxes whose half-diagonal is above this get the tight pressed-face bound (see _pressing_candidates)
 _TINY = 2.0 * _CONTACT
+#: px: an anti-aliased polygon touches no pixel further than this outside its vertices' bounding box
+_AA_REACH = 2
 _MATERIAL_INDEX = {m: i for i, m in enumerate(ALBEDO)}
 _WOOD = _MATERIAL_INDEX["wood"]
 _ALBEDO_BGR = np.array(list(ALBEDO.values()), dtype=float)
@@ -86,6 +88,24 @@ def _inside(polys: np.ndarray, w: int, h: int) -> np.ndarray:
     """Which polygons (m×k×2, px) overlap the w×h image at all (their bounding box does)."""
     lo, hi = polys.min(axis=1), polys.max(axis=1)
     return (hi[:, 0] >= -1) & (hi[:, 1] >= -1) & (lo[:, 0] <= w) & (lo[:, 1] <= h)
+
+
+def _touching(polys: np.ndarray, bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """Which polygons (m×k×2, fixed-point px) may touch a pixel of a clip, given as :func:`_clip_bounds` of it."""
+    return ((polys.max(axis=1) >= bounds[0]) & (polys.min(axis=1) < bounds[1])).all(axis=1)
+
+
+def _clip_bounds(clip: tuple[int, int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """For a clip (x0, y0, x1, y1; x1, y1 excluded): the fixed-point bounds a polygon's corners must reach to touch it.
+
+    A polygon may touch the clip when its vertices' pixel box, grown by
+    ``_AA_REACH``, meets it: ``max >> _SHIFT >= x0 - reach`` and ``min >>
+    _SHIFT < x1 + reach``, which for integers is ``max >= (x0 - reach) <<
+    _SHIFT`` and ``min < (x1 + reach) << _SHIFT``.
+    """
+    x0, y0, x1, y1 = clip
+    return (np.array([(x0 - _AA_REACH) << _SHIFT, (y0 - _AA_REACH) << _SHIFT]),
+            np.array([(x1 + _AA_REACH) << _SHIFT, (y1 + _AA_REACH) << _SHIFT]))
 
 
 def grey(bgr) -> float:
@@ -190,6 +210,9 @@ class Renderer:
         #: vignetting: the share of light reaching each pixel (smooth, so a face takes its centroid's value)
         self._vig = np.clip(1.0 - sensor.vignetting * r2, 0.0, 1.0).astype(np.float32)
         self._mask = np.zeros((h, w), np.uint8)
+        #: per channel count, the full-frame canvas and wood mask windows are drawn on (only the
+        #: window's pixels are ever read, and they are put back to the cloth before each window)
+        self._canvas: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._bg_key: tuple | None = None
         self._radiance: dict[int, np.ndarray] = {}
         self._bg: dict[tuple[int, int], np.ndarray] = {}
@@ -363,6 +386,8 @@ class Renderer:
 
     def _frame(self, camera, cam, solids, x0, y0, ww, hh, ch, step) -> np.ndarray:
         """Background, shadows, faces and grain at one gain step (no noise yet)."""
+        if (ww, hh) != self.size:
+            return self._window_frame(camera, solids, x0, y0, ww, hh, ch, step)
         img = self._background(camera, ch, step)[y0:y0 + hh, x0:x0 + ww].copy()
         mask = self._mask[:hh, :ww]
         mask[:] = 0
@@ -376,6 +401,41 @@ class Renderer:
             part, m = img[win], mask[win]
             cv2.copyTo(cv2.multiply(part, self._grain[ch][sl], scale=1.0 / 128.0), m, part)
         return img
+
+    def _window_frame(self, camera, solids, x0, y0, ww, hh, ch, step) -> np.ndarray:
+        """The window (x0, y0, ww, hh) of the full frame :meth:`_frame` would draw, to the bit, at a window's cost.
+
+        The window is cut from a full-frame canvas on which only what can
+        touch the window is drawn, in the full frame's coordinates and order:
+        OpenCV anti-aliases a polygon clipped by the image's border a little
+        differently (a whole edge can shift by a grey level), so a polygon
+        drawn into a window-sized image is not the full frame's.  Every
+        pixel of the window starts as the cloth and gets the same polygons in
+        the same order as in the full frame, so it ends with the same value
+        (filling a polygon sets each pixel from its own old value alone, so
+        what lies outside the window on the canvas does not matter).
+        ``tests/test_render_cache.py`` holds the cases.
+        """
+        w, h = self.size
+        kept = self._canvas.get(ch)
+        if kept is None:
+            shape = (h, w, ch) if ch == 3 else (h, w)
+            kept = self._canvas[ch] = (np.empty(shape, np.uint8), np.empty((h, w), np.uint8))
+        canvas, mask = kept
+        win = (slice(y0, y0 + hh), slice(x0, x0 + ww))
+        canvas[win] = self._background(camera, ch, step)[win]
+        mask[win] = 0
+        gain = step * self.GAIN_STEP
+        box = self._draw(camera, solids, canvas, mask, ch, gain, 0, 0, clip=(x0, y0, x0 + ww, y0 + hh))
+        if self._plates:
+            draw_plates(camera, self._plates, solids, canvas, mask, ALBEDO, self.lamp, gain, self._vig, 0, 0)
+        if box is not None:          # the grain, as _frame puts it, on the part of the wood's box in the window
+            bx0, by0, bx1, by1 = max(box[0], x0), max(box[1], y0), min(box[2], x0 + ww), min(box[3], y0 + hh)
+            if bx1 > bx0 and by1 > by0:
+                grain = (slice(by0, by1), slice(bx0, bx1))
+                part, m = canvas[grain], mask[grain]
+                cv2.copyTo(cv2.multiply(part, self._grain[ch][grain], scale=1.0 / 128.0), m, part)
+        return canvas[win].copy()
 
     def _clip(self, window) -> tuple[int, int, int, int]:
         w, h = self.size
@@ -424,11 +484,16 @@ class Renderer:
         return np.nonzero(near)
 
     def _draw(self, cam: PinholeCamera, solids, img: np.ndarray, mask: np.ndarray, ch: int,
-              gain: float, x0: int, y0: int):
-        """Shadows, then faces far to near; returns the bounding box (x0, y0, x1, y1) of the wood drawn, or None."""
+              gain: float, x0: int, y0: int, clip: tuple[int, int, int, int] | None = None):
+        """Shadows, then faces far to near; returns the bounding box (x0, y0, x1, y1) of the wood drawn, or None.
+
+        With *clip* (x0, y0, x1, y1 in *img*'s pixels) only the polygons that
+        can touch it are drawn.
+        """
         n = len(solids)
         if n == 0:
             return None
+        bounds = None if clip is None else _clip_bounds(clip)
         mats = np.array([s.pose.matrix for s in solids])                     # n,4,4
         rot, ctr = mats[:, :3, :3], mats[:, :3, 3]
         mat, is_wood, tone, half, local = self._materials(solids)           # half: n,3; local: n,8,3
@@ -450,6 +515,8 @@ class Renderer:
             seen[seen] &= _inside(suv[seen], ww, hh)
             if seen.any():
                 fixed = (suv[seen] * _ONE).astype(np.int32)
+                if bounds is not None:
+                    fixed = fixed[_touching(fixed, bounds)]
                 cols = (self._shadow_albedo[ch][None, :] * (gain * self._vignette_at(fixed, x0, y0))[:, None]).tolist()
                 for poly, col in zip(fixed, cols):
                     cv2.fillConvexPoly(img, cv2.convexHull(poly), col, cv2.LINE_AA, _SHIFT)
@@ -488,6 +555,11 @@ class Renderer:
             keep = shares >= MIN_SHARE
             polys, seen, shares = polys[keep], seen[keep], shares[keep]
         vi, vf, polys = vi[seen], vf[seen], np.rint(polys * _ONE).astype(np.int32)
+        if bounds is not None and len(vi):        # a window: only what can touch it (after the order is settled)
+            near = _touching(polys, bounds)
+            vi, vf, polys = vi[near], vf[near], polys[near]
+            if shares is not None:
+                shares = shares[near]
         if len(vi) == 0:
             return None
         self.faces_drawn = len(vi)
