@@ -21,7 +21,7 @@ pose, the hand's pose, the clock and the frame count), which is what a
 "same bits" optimisation must show.
 
     python tests/benchmarks/bench_vision_chair.py [--seeds 4,5,6] [--cell FILE] [--repeat N] [--profile]
-    python tests/benchmarks/bench_vision_chair.py --against REV [--files sim/render.py,...] [--seeds ...]
+    python tests/benchmarks/bench_vision_chair.py --against REV [--files sim/pushers.py,sim/render.py@REV2,...] [--seeds ...]
 """
 from __future__ import annotations
 
@@ -126,8 +126,9 @@ def reference_tree(rev: str, files: list[str] | None, directory: str) -> list[st
         out = subprocess.run(["git", "diff", "--name-only", rev, "--", "sim"], cwd=ROOT, check=True,
                              capture_output=True, text=True).stdout
         files = [f for f in out.split() if f.endswith(".py")]
-    for f in files:
-        old = subprocess.run(["git", "show", f"{rev}:{f}"], cwd=ROOT, capture_output=True)
+    for spec in files:
+        f, _, at = spec.partition("@")          # FILE@REV: this file from another revision
+        old = subprocess.run(["git", "show", f"{at or rev}:{f}"], cwd=ROOT, capture_output=True)
         target = os.path.join(directory, f)
         if old.returncode != 0:          # new since rev: the reference has no such file
             if os.path.exists(target):
@@ -175,8 +176,9 @@ def against(rev: str, files: list[str] | None, plan: str, seeds: list[int], cell
         return row
 
     print(f"{'seed':>5} {'ref CPU':>7} {'new CPU':>7} {'ratio':>6} {'ref wall':>8} {'new wall':>8} {'frames':>6} "
-          f"{'verified':>8}  same bits")
+          f"{'verified ref/new':>16}  same bits")
     ratios, walls, same = [], [], []
+    got_r, got_n, cpu_r, cpu_n, wall_r, wall_n = [], [], [], [], [], []
     for k, seed in enumerate(seeds):
         order = ("reference", "new") if k % 2 == 0 else ("new", "reference")
         got = {which: run(which, seed) for which in order}
@@ -184,10 +186,19 @@ def against(rev: str, files: list[str] | None, plan: str, seeds: list[int], cell
         ratios.append(n["cpu"] / r["cpu"])
         walls.append(n["wall"] / r["wall"])
         same.append(r["digest"] == n["digest"])
+        got_r.append(r["verified"])
+        got_n.append(n["verified"])
+        cpu_r.append(r["cpu"])
+        cpu_n.append(n["cpu"])
+        wall_r.append(r["wall"])
+        wall_n.append(n["wall"])
         print(f"{seed:5d} {r['cpu']:7.2f} {n['cpu']:7.2f} {ratios[-1]:6.3f} {r['wall']:8.2f} {n['wall']:8.2f} "
-              f"{n['frames']:6d} {'yes' if n['verified'] else 'no':>8}  "
+              f"{n['frames']:6d} {('yes' if r['verified'] else 'no') + '/' + ('yes' if n['verified'] else 'no'):>16}  "
               f"{'yes' if same[-1] else 'NO (' + r['digest'] + ' vs ' + n['digest'] + ')'}")
     load = os.getloadavg()
+    print(f"verified: reference {sum(got_r)}/{len(seeds)}, new {sum(got_n)}/{len(seeds)}; "
+          f"median CPU s a chair: reference {statistics.median(cpu_r):.2f}, new {statistics.median(cpu_n):.2f}; "
+          f"median wall s: reference {statistics.median(wall_r):.2f}, new {statistics.median(wall_n):.2f}")
     print(f"new/reference CPU: median {statistics.median(ratios):.3f} (min {min(ratios):.3f}, max {max(ratios):.3f}); "
           f"wall: median {statistics.median(walls):.3f}; same bits on {sum(same)}/{len(same)} seeds; "
           f"load average {load[0]:.1f} on {os.cpu_count()} cores")
@@ -200,7 +211,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=1, help="runs per seed; the least CPU time is kept")
     ap.add_argument("--profile", action="store_true", help="print the top functions by own time")
     ap.add_argument("--against", metavar="REV", help="ratio against sim/ files as at git revision REV")
-    ap.add_argument("--files", help="with --against: comma-separated sim/ files to take from REV")
+    ap.add_argument("--files", help="with --against: comma-separated sim/ files to take from REV (FILE@REV2: from REV2)")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--plan", help=argparse.SUPPRESS)
     a = ap.parse_args()
