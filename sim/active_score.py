@@ -82,7 +82,7 @@ def record_releases(sc: SimCell) -> Callable[[], list[Release]]:
         if w.held in BLOCKS:
             seen.append(against(w, w.held))
         opening()
-    g.open = recording_open
+    setattr(g, "open", recording_open)
     return lambda: list(seen)
 
 

@@ -85,8 +85,8 @@ class ActiveReport:
 
     def summary(self) -> dict[str, Any]:
         done = [t for t in self.trials if t.position_error is not None]
-        pos = [t.position_error for t in done]
-        yaw = [t.orientation_error for t in done]
+        pos = [t.position_error for t in done if t.position_error is not None]
+        yaw = [t.orientation_error for t in done if t.orientation_error is not None]
         gaps = [t.gap for t in self.trials if t.gap is not None]
         moves = [m for t in self.trials for _, m in t.goals]
         occ = [t for t in self.trials if t.occluded]

@@ -148,6 +148,7 @@ def _servo(ctx, module: str, servo: BlockServo, step) -> int:
 )
 def hand_move_above_approximate(ctx, servo: BlockServo, perspective=True) -> int:
     def step(s: BlockServo) -> np.ndarray:
+        assert s.cal is not None
         t = {c: translation(s.held[c].shape, s.table[c].shape) for c in CAMERAS}
         x = np.array([t[LEFT][0], t[RIGHT][0], t[LEFT][1]])
         return horizontal(s.cal.J, x, bool(perspective))
@@ -172,6 +173,7 @@ def hand_move_above_approximate(ctx, servo: BlockServo, perspective=True) -> int
 )
 def hand_move_above_precise(ctx, servo: BlockServo) -> int:
     def step(s: BlockServo) -> np.ndarray:
+        assert s.cal is not None
         try:
             tx = [edge_offset(s.held[c].shape, s.table[c].shape, SIDES[c], s.cal.full[[k, 2 + k], 2])
                   for k, c in enumerate(CAMERAS)]
