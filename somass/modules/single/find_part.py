@@ -34,6 +34,7 @@ TRIES = 3               #: find-part looks this many times (a new pair of pictur
 HALF_WIDTH = 90
 ABOVE = 50              #: ... this far above it (a part lying a little behind) ...
 ABOVE_TIPS = 20         #: ... but from at least this far above the fingertips (a steep view puts the part up there)
+RAISE = 80              #: mm higher still, once, when every object in the window was cut by its top
 BELOW = 170             #: ... and this far below it (a part lying in front, nearer the camera; and a long part)
 MIN_WINDOW = 8          #: pixels: a window narrower or shorter than this is outside the picture
 CLOTH_PERCENTILE = 50   #: the window's median is the black cloth (the part covers less than half of it) ...
@@ -44,6 +45,7 @@ WORM_MIN, WORM_MAX = 3, 10  #: ... within these pixels (the thesis's fixed worm 
 WORM_ARC = 0.7          #: the corner filter's arc threshold a as a share of w (§8.5)
 MIN_SIDE = 0.3          #: cubes: an object smaller than this square is noise or a fingertip
 MIN_CORNERS = 3         #: an outline with fewer corners is not a part's silhouette
+CORNER_TRIES = 3        #: the top corner, then the next ones down, for a good edge
 CUT_MARGIN = 1          #: pixels: an outline this close to the window's top was cut by it
 MIN_EDGE = 0.35         #: cubes: the shortest top edge taken (a spurious corner makes a shorter one)
 EDGE_FIT = 0.6          #: cubes of boundary fitted next to the corner to re-aim an edge with a step in it
@@ -96,34 +98,54 @@ def find_part(ctx) -> PartView:
                                              f"({hi - lo:.0f} grey levels)")
         w = int(min(WORM_MAX, max(WORM_MIN, round(cube * s / WORM_PER_CUBE))))   # the corner filter's worm (§8.5)
         scene = analyse(g, window=win, min_area=(MIN_SIDE * cube * s) ** 2, w=w, a=WORM_ARC * w)
-        best, best_i = _nearest_top(scene.objects, y0, expect)
+        best, best_i, cut = _nearest_top(scene.objects, y0, expect)
+        if best is None and cut and y0 > 0:
+            # every object was cut by the window's top: a long part lying away from the camera (the ell or
+            # the zed seen end-on from a steep view, default seeds 2 and 17) reaches up past the fingertips
+            # in the picture.  Look higher, once: its outline then ends at the picture's top or at the hand.
+            win = _search_window(expect, mid, s, (W, Hh), ABOVE_TIPS + RAISE)
+            if win is not None:
+                y0 = win[1]
+                scene = analyse(g, window=win, min_area=(MIN_SIDE * cube * s) ** 2, w=w, a=WORM_ARC * w)
+                best, best_i, cut = _nearest_top(scene.objects, y0, expect)
         if best is None:
-            why = "no object below the hand"
-            continue
-        pair = top_edges(best, best_i, MIN_EDGE * cube * s, EDGE_FIT * cube * s)
-        if pair is None:
-            why = "the object below the hand has no corners"
+            why = "no object below the hand" + (" (every object was cut by the window's top)" if cut else "")
             continue
         u = tips.vector
         def tilt(e: ImageEdge) -> float:
             return abs(sv.line_angle(u, e.vector))
-        a, b = sorted(pair, key=tilt)
-        if not (MIN_EDGE * cube * s <= a.length <= MAX_EDGE * cube * s) or tilt(a) > MAX_TILT:
-            why = f"no good edge (length {a.length:.0f} px, {tilt(a):.0f}° from the fingertips)"
+        # the top corner first; if its edges are no good (a sliver of another part, or a spike where the
+        # hand cuts the outline: default seed 17's zed from nearly overhead), the next corners down
+        order = [best_i] + [int(j) for j in np.argsort(best.corners[:, 1], kind="stable") if int(j) != best_i]
+        found = None
+        for i in order[:CORNER_TRIES]:
+            pair = top_edges(best, i, MIN_EDGE * cube * s, EDGE_FIT * cube * s)
+            if pair is None:
+                why = "the object below the hand has no corners"
+                continue
+            a, b = sorted(pair, key=tilt)
+            if not (MIN_EDGE * cube * s <= a.length <= MAX_EDGE * cube * s) or tilt(a) > MAX_TILT:
+                why = f"no good edge (length {a.length:.0f} px, {tilt(a):.0f}° from the fingertips)"
+                continue
+            found = (i, a, b)
+            break
+        if found is None:
             continue
+        i, a, b = found
         good_b = MIN_EDGE * cube * s <= b.length <= MAX_EDGE * cube * s
-        return PartView(tuple(best.corners[best_i].astype(float)), a, b if good_b else None, tips, scene.threshold)
+        return PartView(tuple(best.corners[i].astype(float)), a, b if good_b else None, tips, scene.threshold)
     raise ModuleFailure("find-part", f"no good edge below the hand in {TRIES} tries ({why})")
 
 
-def _search_window(expect: np.ndarray, mid: np.ndarray, s: float, frame: tuple[int, int]):
+def _search_window(expect: np.ndarray, mid: np.ndarray, s: float, frame: tuple[int, int],
+                   above_tips: float = ABOVE_TIPS):
     """The (x, y, w, h) window round the expected top, clipped to the frame; None if too little is left.
 
-    A steep view puts the part up by the fingertips, so the window reaches at least ABOVE_TIPS above them.
+    A steep view puts the part up by the fingertips, so the window reaches at least *above_tips* mm above them.
     """
     x0 = int(max(0, expect[0] - HALF_WIDTH * s))
     x1 = int(min(frame[0], expect[0] + HALF_WIDTH * s))
-    y0 = int(max(0, min(expect[1] - ABOVE * s, mid[1] - ABOVE_TIPS * s)))
+    y0 = int(max(0, min(expect[1] - ABOVE * s, mid[1] - above_tips * s)))
     y1 = int(min(frame[1], expect[1] + BELOW * s))
     if x1 - x0 < MIN_WINDOW or y1 - y0 < MIN_WINDOW:
         return None
@@ -131,21 +153,23 @@ def _search_window(expect: np.ndarray, mid: np.ndarray, s: float, frame: tuple[i
 
 
 def _nearest_top(objects, y0: int, expect: np.ndarray):
-    """(outline, index of its top corner) of the object whose top corner is nearest *expect*; (None, 0) if none.
+    """(outline, index of its top corner, whether an outline was cut) of the object whose top corner is
+    nearest *expect*; (None, 0, cut) if none.
 
     Outlines with too few corners, or cut by the window's top edge (another part behind, or the hand),
     are passed over.
     """
-    best, best_d, best_i = None, math.inf, 0
+    best, best_d, best_i, cut = None, math.inf, 0, False
     for o in objects:
         if len(o.corners) < MIN_CORNERS:
             continue
         ys = o.boundary[:, 1]
         if int(ys.min()) <= y0 + CUT_MARGIN:
+            cut = True
             continue
         i = int(np.argmin(o.corners[:, 1]))
         top = o.corners[i].astype(float)
         dist = float(np.hypot(*(top - expect)))
         if dist < best_d:
             best, best_d, best_i = o, dist, i
-    return best, best_i
+    return best, best_i, cut
