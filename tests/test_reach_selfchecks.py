@@ -133,3 +133,56 @@ def test_no_top_face_near_the_hand_fails_by_name():
     with pytest.raises(ModuleFailure) as exc:
         ctx.call("hand-move-down-close", top, -ax)
     assert exc.value.module == "hand-move-down-close" and "along the edge" in str(exc.value)
+
+
+def _find_part_behind(seed: int, part: str, behind: float):
+    """The hand 2h above a point *behind* mm in front of the part (towards the camera): the part then lies
+    up past the fingertips in the picture, as a long part lying away from a steep camera does."""
+    sc, _ = trial(default_cell(), seed, part, pitch=(40.0, 40.0))
+    ctx = Context(sc.devices)
+    ctx.call("meeting")
+    sc.devices.hand.speed = SPEED
+    ctx.call("head-follow-hand-to", sc.devices.locations[f"{part}.get"] @ Transform.trans(-behind, 0.0, 0.0))
+    return sc, ctx
+
+
+def test_find_part_looks_higher_when_every_object_is_cut_by_its_window():
+    """Default seeds 2 and 17 (the ell, the zed): the part reached up past the window's top, so every
+    outline was cut and find-part failed 'no object below the hand'; it now looks higher once, and the
+    edge it returns is the top face's far edge (where the hand does not hide it)."""
+    from somass.modules.single import find_part as FP
+
+    sc, ctx = _find_part_behind(5, "b4", 150.0)
+    tried = []
+    original = FP._search_window
+    def spy(*args):
+        tried.append(args[4] if len(args) > 4 else FP.ABOVE_TIPS)
+        return original(*args)
+    FP._search_window, saved = spy, FP._search_window
+    try:
+        view = ctx.call("find-part")
+    finally:
+        FP._search_window = saved
+    assert any(a > FP.ABOVE_TIPS for a in tried)                  # it did look higher
+    lens = sc.devices.camera_named().lens
+    p = sc.world.parts["b4"]
+    c, s = math.cos(math.radians(p.yaw)), math.sin(math.radians(p.yaw))
+    h = p.cube / 2
+    corners = lens.project([(p.x + c * dx - s * dy, p.y + s * dx + c * dy, p.top)
+                            for dx, dy in ((h, -h), (h, h), (-h, h), (-h, -h))])
+    far = corners[np.argsort(corners[:, 1])[:2]]
+    ends = np.array([view.edge.start, view.edge.end])
+    # the part's far edge, within a third of a cube's image: the hand may hide its last few mm (the touch
+    # that follows, hand-feel-parallel, finds it within 24 mm)
+    cube_px = float(np.linalg.norm(far[0] - far[1]))
+    assert min(np.abs(ends - far).max(), np.abs(ends - far[::-1]).max()) < cube_px / 3.0, (ends, far)
+
+
+def test_find_part_that_may_not_look_higher_fails_by_name(monkeypatch):
+    from somass.modules.single import find_part as FP
+
+    monkeypatch.setattr(FP, "RAISE", 0)
+    sc, ctx = _find_part_behind(5, "b4", 150.0)
+    with pytest.raises(ModuleFailure) as exc:
+        ctx.call("find-part")
+    assert exc.value.module == "find-part" and "cut by the window's top" in str(exc.value)
