@@ -7,7 +7,9 @@ they live here and no module sees them:
 
 * the **gap before release**: each time the fingers open on a held block, the
   distance from its bottom to the top of the other block (negative: pressed
-  into it, which the force-limited z does not allow);
+  into it, which the force-limited z does not allow); and the same each time
+  the hand is stopped holding it (``mate-blocks``' visual stop, before
+  ``hand-put-block-down``'s short press);
 * the **stacking error**: the top block's centre from the bottom one's,
   horizontally, and its yaw from it modulo 90° (a cube), once the stack is
   at rest; it verifies by :func:`sim.score.score_stack` (the top one resting
@@ -86,6 +88,21 @@ def record_releases(sc: SimCell) -> Callable[[], list[Release]]:
     return lambda: list(seen)
 
 
+def record_stops(sc: SimCell) -> Callable[[], list[Release]]:
+    """Wrap the arm's stop to note the held block against the other each time the hand is stopped holding it
+    (``mate-blocks`` stops the hand when it sees the gap closed: the visual stop, before any press)."""
+    w, arm = sc.world, sc.devices.hand
+    seen: list[Release] = []
+    stopping = arm.stop
+
+    def recording_stop():
+        stopping()
+        if w.held in BLOCKS:
+            seen.append(against(w, w.held))
+    setattr(arm, "stop", recording_stop)
+    return lambda: list(seen)
+
+
 def stack_score(world, cube: float) -> StackScore:
     """The two blocks as a stack, the higher one on the lower one (whichever the run picked)."""
     bottom, top = sorted(BLOCKS, key=lambda n: world.part_pose(n).position[2])
@@ -100,6 +117,7 @@ class ActiveTrial:
 
     cell: SimCell
     releases: Callable[[], list[Release]]
+    stops: Callable[[], list[Release]]
 
     @property
     def devices(self):
@@ -119,4 +137,4 @@ class ActiveTrial:
 def trial(cell, seed: int) -> ActiveTrial:
     """Build the cell *cell* for *seed* with the release recorder on its gripper."""
     sc = build(cell, seed)
-    return ActiveTrial(sc, record_releases(sc))
+    return ActiveTrial(sc, record_releases(sc), record_stops(sc))

@@ -52,6 +52,7 @@ class ActiveSetup:
     devices: Cell
     occluded: Callable[[], tuple[str, ...]]   #: the cameras that see the blocks merged now
     releases: Callable[[], list]              #: sim.active_score.Release each time the fingers opened on a block
+    stops: Callable[[], list]                 #: the same each time the hand was stopped holding a block
     score: Callable[[], Any]                  #: sim.active_score.StackScore of the stack now
 
 
@@ -64,6 +65,7 @@ class ActiveTrial:
     position_error: float | None      #: mm, the top block's centre from the bottom one's
     orientation_error: float | None   #: degrees modulo 90
     gap: float | None                 #: mm between the blocks when the fingers opened
+    stop_gap: float | None            #: mm between them when mate-blocks stopped the hand (before the press)
     goals: tuple[tuple[str, int], ...] = ()
     pick_moves: int | None = None
     occluded: tuple[str, ...] = ()    #: cameras that saw the blocks merged at the start
@@ -88,6 +90,7 @@ class ActiveReport:
         pos = [t.position_error for t in done if t.position_error is not None]
         yaw = [t.orientation_error for t in done if t.orientation_error is not None]
         gaps = [t.gap for t in self.trials if t.gap is not None]
+        stop_gaps = [t.stop_gap for t in self.trials if t.stop_gap is not None]
         moves = [m for t in self.trials for _, m in t.goals]
         occ = [t for t in self.trials if t.occluded]
 
@@ -102,6 +105,7 @@ class ActiveReport:
                 "mean_position_error_mm": mean(pos), "max_position_error_mm": r(max(pos)) if pos else None,
                 "mean_orientation_error_deg": mean(yaw),
                 "max_gap_mm": r(max(gaps)) if gaps else None, "mean_gap_mm": mean(gaps),
+                "max_stop_gap_mm": r(max(stop_gaps)) if stop_gaps else None, "mean_stop_gap_mm": mean(stop_gaps),
                 "mean_moves": mean(moves),
                 "occluded_starts": len(occ), "occluded_resolved": sum(1 for t in occ if t.resolved),
                 "hz_full": mean(t.hz_full for t in self.trials), "hz_window": mean(t.hz_window for t in self.trials),
@@ -161,11 +165,13 @@ def run_one(i: int, setup: ActiveSetup, view_gap: str = "tilt") -> ActiveTrial:
     wall, cpu, sim_s = time.perf_counter() - t0, time.process_time() - c0, clock.now - s0
     rel = setup.releases()
     gap = rel[-1].gap if rel else None
+    stops = setup.stops()
+    stop_gap = stops[-1].gap if stops and rel else None
     s = setup.score()
     placed = rel and failure is None
     hz_full, hz_window = rates(setup.devices)
     return ActiveTrial(i, bool(placed and s.verified), failure, failed,
-                       s.offset if placed else None, s.yaw if placed else None, gap, tuple(goals), pick_moves,
+                       s.offset if placed else None, s.yaw if placed else None, gap, stop_gap, tuple(goals), pick_moves,
                        tuple(occluded), resolved, head, hz_full, hz_window, hz_mating, sim_s, wall, cpu)
 
 
@@ -182,7 +188,7 @@ def rows(rep: ActiveReport) -> list[dict[str, Any]]:
         return round(float(v), k) if v is not None else None
     return [{"trial": t.index, "seed": rep.seed + t.index, "verified": t.verified, "failure": t.failure,
              "position_error_mm": r(t.position_error), "orientation_error_deg": r(t.orientation_error),
-             "gap_mm": r(t.gap), "goals": [list(g) for g in t.goals], "pick_moves": t.pick_moves,
+             "gap_mm": r(t.gap), "stop_gap_mm": r(t.stop_gap), "goals": [list(g) for g in t.goals], "pick_moves": t.pick_moves,
              "occluded": list(t.occluded), "resolved": t.resolved, "head_moves": t.head_moves,
              "hz_mating": r(t.hz_mating, 1), "sim_s": r(t.sim_s, 1), "wall_s": r(t.wall_s, 1),
              "cpu_s": r(t.cpu_s, 1)} for t in rep.trials]
@@ -191,7 +197,8 @@ def rows(rep: ActiveReport) -> list[dict[str, Any]]:
 def csv_text(rep: ActiveReport) -> str:
     buf = io.StringIO()
     w = csv.writer(buf)
-    keys = ["trial", "seed", "verified", "position_error_mm", "orientation_error_deg", "gap_mm", "pick_moves",
+    keys = ["trial", "seed", "verified", "position_error_mm", "orientation_error_deg", "gap_mm", "stop_gap_mm",
+            "pick_moves",
             "occluded", "resolved", "hz_mating", "sim_s", "wall_s", "cpu_s", "failure"]
     w.writerow(keys + ["goals"])
     for row in rows(rep):
@@ -213,6 +220,8 @@ def table(rep: ActiveReport) -> str:
              f"({f(s['max_position_error_mm'])}){'1-2 mm':>13}",
              f"{'orientation error, mean':34}{f(s['mean_orientation_error_deg'], '°'):>18}  {'':>16}",
              f"{'gap before release, max':34}{f(s['max_gap_mm'], ' mm'):>18}  {'< 1 mm':>16}",
+             f"{'  at the visual stop, mean (max)':34}{f(s['mean_stop_gap_mm'], ' mm'):>10} "
+             f"({f(s['max_stop_gap_mm'])})",
              f"{'moves per goal, mean':34}{f(s['mean_moves'], '', 1):>18}  {'3-4':>16}",
              f"{'occluded starts resolved':34}{s['occluded_resolved']:>11} of {s['occluded_starts']:<4}  {'':>16}",
              f"{'feedback, full 512x512 frame':34}{f(s['hz_full'], ' Hz', 1):>18}  {'8 Hz (200x318)':>16}",

@@ -47,6 +47,9 @@ from somass.vision.attractor import attract
 STOP_PX = 1.2           #: pixels: a step whose predicted image motion is smaller is "no movement" (the attractor
 #: on outlines a pixel or two across is noisier than chapter 5's centroids: 0.6 px left seed 3 dithering)
 MAX_MOVES = 12          #: either servo gives up after this many moves
+#: pixels: a servo that has cut its steps to the least gain and still dithers by less than this has arrived
+#: as near as its looks can tell (seed 7: 2.7 px after 12 moves, the attractor's noise on a notched outline)
+SETTLED_PX = 4.0
 MIN_UPDATE_PX = 8.0     #: pixels: a move that showed less than this does not correct J (noise, backlash)
 MIN_GAIN = 0.25         #: the least share of J⁻¹'s step a move takes once steps stop closing in
 MAX_STEP_PX = 120.0     #: pixels: a step J⁻¹ asks for beyond this is cut to it (J is linear only nearby)
@@ -115,6 +118,9 @@ def _servo(ctx, module: str, servo: BlockServo, step) -> int:
             servo.goals.append((module, moves))
             return moves
         if moves == MAX_MOVES:
+            if gain <= MIN_GAIN and shift < SETTLED_PX:
+                servo.goals.append((module, moves))     # dithering by a few pixels at the least gain: there
+                return moves
             break
         if last is not None and shift > 0.7 * last:
             gain = max(MIN_GAIN, 0.5 * gain)     # not closing in: backlash or a J made elsewhere

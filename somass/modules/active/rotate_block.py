@@ -83,9 +83,16 @@ def rectified_yaw(shape: Shape, k_default: float | None = None) -> tuple[float, 
 
 
 def misalignment(held: Shape, table: Shape) -> float:
-    """Degrees (modulo 90, rectified) the held block is turned from the table block; ValueError if unseen."""
-    yt, kt = rectified_yaw(table)
-    yh, _ = rectified_yaw(held, kt)
+    """Degrees (modulo 90, rectified) the held block is turned from the table block; ValueError if unseen.
+
+    A block that shows one bottom edge is rectified by the other's k (the two are seen from nearly the
+    same direction)."""
+    try:
+        yt, kt = rectified_yaw(table)
+        yh, _ = rectified_yaw(held, kt)
+    except ValueError:
+        yh, kh = rectified_yaw(held)
+        yt, _ = rectified_yaw(table, kh)
     return _wrap90(yt - yh)
 
 
@@ -116,6 +123,10 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     arm = ctx.hand()
     servo = ctx.call("track-blocks", servo, None)
     cam = _clearest(servo)
+    try:
+        misalignment(servo.held[cam].shape, servo.table[cam].shape)
+    except ValueError:
+        cam = next(c for c in CAMERAS if c != cam)      # the other camera may see both bottom edges
     sense = 1.0           # image yaw per wrist degree: learnt from the first turn
     total = 0.0
     d = 0.0
