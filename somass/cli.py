@@ -854,7 +854,7 @@ def _active_trials(cell: str, seed: int):
 
     def make(i: int) -> ActiveSetup:
         t = trial(cell, seed + i)
-        return ActiveSetup(t.devices, t.occluded, t.releases, t.score)
+        return ActiveSetup(t.devices, t.occluded, t.releases, t.stops, t.score)
     return make
 
 
