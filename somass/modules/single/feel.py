@@ -193,7 +193,7 @@ def feel_sides(ctx, top: float, across: np.ndarray) -> tuple[float, float] | Non
                 hand.wait()
                 if z < top + tip_length / 2.0 - TOUCH_TOL:
                     break
-                _move(ctx, *(sign * PROBE_STEP * across), 0.0)
+                _move(ctx, float(sign * PROBE_STEP * across[0]), float(sign * PROBE_STEP * across[1]), 0.0)
                 hand.wait()
                 n += 1
             if n == 0:
