@@ -26,7 +26,8 @@ CELLS = sorted(data.items("cell"))
 #: its arm is the RTX in motor coordinates; the plan needs the cell's place and view (docs/stereo.md).
 STEREO = {"stack-blocks": "stereo", "stack-two-blocks": "active"}
 PLANS4 = [p for p in PLANS if p not in STEREO]
-CELLS4 = [c for c in CELLS if c not in STEREO.values()]
+#: Conkie's triangles (§5.3.1) have a cell of their own and no parts or plan: `somass experiment stereo-triangles`
+CELLS4 = [c for c in CELLS if c not in STEREO.values() and c != "stereo-triangles"]
 
 
 @pytest.fixture(autouse=True)
