@@ -186,3 +186,34 @@ def test_find_part_that_may_not_look_higher_fails_by_name(monkeypatch):
     with pytest.raises(ModuleFailure) as exc:
         ctx.call("find-part")
     assert exc.value.module == "find-part" and "cut by the window's top" in str(exc.value)
+
+
+def test_find_part_passes_over_a_top_corner_whose_edges_are_no_good(monkeypatch):
+    """A spike on the outline's top (where the hand cuts it: default seed 17's zed from nearly overhead)
+    made a top corner with two 3-pixel edges, and find-part failed 'no good edge' three times.  With that
+    spike put on the top corner, it takes the next corner down, a corner of the same top face."""
+    from somass.modules.single import find_part as FP
+    from somass.modules.single.views import ImageEdge
+
+    original, spiked = FP.top_edges, []
+    def spike(outline, i, *args):
+        if i == int(np.argmin(outline.corners[:, 1])):
+            x, y = (float(v) for v in outline.corners[i])
+            spiked.append((x, y))
+            return ImageEdge((x, y), (x + 0.5, y + 3.0)), ImageEdge((x, y), (x - 0.5, y + 3.0))
+        return original(outline, i, *args)
+    monkeypatch.setattr(FP, "top_edges", spike)
+    sc, _ = trial(default_cell(), 31, "b7")
+    ctx = Context(sc.devices)
+    ctx.call("meeting")
+    sc.devices.hand.speed = SPEED
+    ctx.call("head-follow-hand-to", sc.devices.locations["b7.get"])
+    view = ctx.call("find-part")
+    assert spiked and view.corner not in spiked
+    lens = sc.devices.camera_named().lens
+    p = sc.world.parts["b7"]
+    c, s = math.cos(math.radians(p.yaw)), math.sin(math.radians(p.yaw))
+    h = p.cube / 2
+    corners = lens.project([(p.x + c * dx - s * dy, p.y + s * dx + c * dy, p.top)
+                            for dx, dy in ((h, -h), (h, h), (-h, h), (-h, -h))])
+    assert min(float(np.linalg.norm(corners[k] - np.asarray(view.corner))) for k in range(4)) < 5.0
