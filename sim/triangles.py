@@ -29,6 +29,7 @@ import numpy as np
 
 from sim import seeds
 from sim.cell import SimCell, build
+from sim.cellfile import CellSpec
 from sim.plate import Plate
 from sim.solid import Solid
 from somass.geometry import Transform
@@ -84,6 +85,21 @@ class Triangles:
         def drawables() -> list:
             return [self.stem(world.hand_pose, top), self.hand_plate(world.hand_pose), table]
         return drawables
+
+
+class TrianglesCellError(ValueError):
+    """A cell the triangles cannot be set up on (its message names the file and what is missing)."""
+
+
+def check(spec: CellSpec) -> None:
+    """Refuse a cell without what the triangles need: a ``target`` location and the RTX with two fixed cameras."""
+    where = f"{spec.path}: error:"
+    if "target" not in spec.nominal.locations:
+        raise TrianglesCellError(f"{where} locations.target is missing (the middle of the area the table's "
+                                 "triangle stands in; see plans/cells/stereo-triangles.toml)")
+    if spec.devices.manipulator != "rtx" or set(spec.devices.fixed) != {"left", "right"}:
+        raise TrianglesCellError(f"{where} devices: the triangles need the RTX (manipulator = \"rtx\") and two "
+                                 "fixed cameras named left and right")
 
 
 def place(sc: SimCell) -> Triangles:

@@ -808,8 +808,15 @@ def stereo_stack_cmd(n: int, seed: int, cell: str, blind: bool, lean: str | None
 
 def _triangle_trials(cell: str, seed: int):
     """The trial factory of the triangles test: the composition root builds each trial's cell and cards."""
-    from sim.triangles import trial
+    from sim.cellfile import load
+    from sim.triangles import TrianglesCellError, check, trial
     from somass.experiments.stereo_triangles import TriangleSetup
+
+    try:
+        check(load(cell))
+    except TrianglesCellError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(EXIT_BAD_INPUT)
 
     def make(i: int) -> TriangleSetup:
         sc, tip_error, frames, sim_time = trial(cell, seed + i)

@@ -371,3 +371,13 @@ def test_the_experiment_prints_its_summary_last(tmp_path):
     assert last["mean_orientation_error_deg"] is None and last["max_orientation_error_deg"] is None
     assert 0.0 < last["max_position_error_mm"] < 1.2 and last["mean_moves"] > 5
     assert out.read_text().splitlines()[0].startswith("trial,seed,error_mm")
+
+
+def test_a_cell_without_a_target_is_refused_by_name():
+    from click.testing import CliRunner
+
+    from somass.cli import cli
+
+    r = CliRunner().invoke(cli, ["experiment", "stereo-triangles", "-n", "1", "--cell", "stereo"])
+    assert r.exit_code == 2
+    assert "stereo.toml: error: locations.target is missing" in r.output and "Traceback" not in r.output
