@@ -169,6 +169,18 @@ def test_the_overlaps_are_real():
         assert hidden > 20, (dy, dz, block)
 
 
+def test_a_window_shows_the_cards_as_the_full_frame_does():
+    """A window of interest (x, y, w, h) is drawn with the cards where the full frame has them."""
+    sc, _ = build_triangles(CELL, 3)
+    cam = sc.devices.cameras["left"].lens
+    scene = sc.world.solids()
+    r = Renderer(cam.size, _lamp(), _sensor(), np.random.default_rng(0))
+    full = white(r.render(cam, scene, colour=True)) > WHITE_LEVEL
+    win = white(r.render(cam, scene, colour=True, window=(200, 80, 120, 300), dt=0.04)) > WHITE_LEVEL
+    crop = full[80:380, 200:320]
+    assert crop.sum() > 1000 and (crop != win).sum() < 0.02 * crop.sum()
+
+
 # --- the tips ---------------------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("seed", [3, 17, 240])
