@@ -14,7 +14,7 @@ import pytest
 from somass.geometry import Transform
 from somass.modules.stereo.grid import axes, snake
 from somass.modules.stereo.jacobian import Broyden, Grid, JacobianGrid, JacobianStrategy, Once
-from somass.modules.stereo.pick import calibration_moves
+from somass.modules.stereo.calibrate import calibration_moves
 from somass.modules.stereo.views import Calibration, CameraTips
 
 F = np.array([[7.0, 6.0, -0.1], [10.0, 4.0, -0.2], [1.0, 0.1, -1.5], [-0.6, -0.9, -1.6]])

@@ -16,6 +16,8 @@ either camera.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from somass.modules.stereo.design import FAMILY
@@ -44,6 +46,11 @@ def jacobian(moves, vectors) -> np.ndarray:
         raise ValueError(f"three moves of three motors and their three image changes are needed, not "
                          f"{dm.shape} and {dp.shape}")
     return dp.T @ np.linalg.inv(dm.T)
+
+
+def calibration_moves(cal) -> int:
+    """The motor moves ``calibrate`` made for *cal*: one per axis, and one more for each doubling."""
+    return sum(1 + round(math.log2(max(abs(float(cal.moves[k, k])) / STEPS[k], 1.0))) for k in range(3))
 
 
 def condition(vectors) -> float:

@@ -25,7 +25,7 @@ from somass.geometry import Transform
 from somass.modules.stereo.design import FAMILY
 from somass.modules.stereo.devices import motor_arm
 from somass.modules.stereo.jacobian import JacobianGrid
-from somass.modules.stereo.pick import calibration_moves
+from somass.modules.stereo.calibrate import calibration_moves
 from somass.registry import ModuleFailure, behaviour, param
 
 SPACING = 50.0      #: mm between grid nodes (§5.7: 5 cm kept Domingo's 10 % rule on the RTX)

@@ -22,11 +22,9 @@ the run (§9.2), the strategy that copes with a camera knocked mid-pick.
 """
 from __future__ import annotations
 
-import math
 
 
-
-from somass.modules.stereo.calibrate import STEPS
+from somass.modules.stereo.calibrate import calibration_moves
 from somass.modules.stereo.design import CAMERAS, FAMILY
 from somass.modules.stereo.jacobian import Broyden, JacobianStrategy
 from somass.modules.stereo.servo import SETTLE_FIRST, SETTLE_LAST
@@ -48,11 +46,6 @@ _FAILS = ("the vertical axis leans beyond what move-above-then-down-half tolerat
                                            "a block not seen in both cameras)")
 _COUPLING = ("closed-loop", "each servo move", "the hand is above the block, then the blind grasp")
 _SECTION = "§5.3.2, §5.6, §5.7, §7.4, §9.2, appendix A"
-
-
-def calibration_moves(cal) -> int:
-    """The motor moves ``calibrate`` made for *cal*: one per axis, and one more for each doubling."""
-    return sum(1 + round(math.log2(max(abs(float(cal.moves[k, k])) / STEPS[k], 1.0))) for k in range(3))
 
 
 @behaviour(
