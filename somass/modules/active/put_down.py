@@ -20,17 +20,19 @@ from __future__ import annotations
 import numpy as np
 
 from somass.modules.active.design import FAMILY, LEFT
+from somass.modules.active.attract import MIN_UPDATE_PX
 from somass.modules.active.mate import GAP_PX, SLOW
 from somass.modules.active.seeing import band
 from somass.modules.stereo.calibrate import updated
 from somass.registry import ModuleFailure, behaviour
 
 RETREAT = 60.0      #: m3 units (mm on the RTX's zed) the hand rises after letting go
-#: pixels: the hand goes down half the gap and aligns again until the gap is under this (some 15 mm in
-#: the side view).  The thesis halves once; J's vertical column, good to a degree or two, carried over the
+#: pixels: the hand goes down half the gap and aligns again until the gap is under this (some 25 mm in
+#: the side view; below some 15 px the two blocks' side edges come too near to tell apart: seed 1014's last
+#: alignment at 9 mm turned 1.4 mm into 8.6).  The thesis halves once; J's vertical column, good to a degree or two, carried over the
 #: first half (7-8 cm) left the held block 3-4 mm off (seed 4), so the halving is repeated, as chapter 5's
 #: triangles are (§5.3.1), each descent also correcting that column.
-HALVE_UNTIL = 25.0
+HALVE_UNTIL = 40.0
 #: m3 units (mm on the RTX's zed) the hand presses on at the slow speed after mate-blocks stops it; the
 #: force-limited z stops it on the block below.  Our addition to the thesis's sequence (the gap before
 #: the press is reported beside the gap at release: somass experiment stack-two-blocks).
@@ -51,7 +53,7 @@ MAX_HALVINGS = 4
               "(its callees': J ill-conditioned, the servo not converging, the gap not closing)"),
     requires=("part-in-hand",), ensures=("hand-empty",), breaks=("part-in-hand",),
     knows=("height: the rise after letting go, 60 mm", "height: the press after mating, 5 mm",
-           "threshold: halve the gap until it is under 25 px"), senses=("stereo-cameras", "camera", "z-force"),
+           "threshold: halve the gap until it is under 40 px"), senses=("stereo-cameras", "camera", "z-force"),
     coupling=("closed-loop", "each servo move, then each window grab", "the gap is closed"),
     section="§6.3, §6.7, appendix A", family=FAMILY,
 )
@@ -72,7 +74,8 @@ def hand_put_block_down(ctx):
         ctx.call("hand-move-motors", *move)
         servo = ctx.call("track-blocks", servo, servo.cal.full @ move)
         # what the descent looked like is J's vertical column here, nearer the block below (§9.2)
-        servo.cal = updated(servo.cal, move, servo.image() - before)
+        if float(np.linalg.norm((servo.image() - before)[:3])) > MIN_UPDATE_PX:
+            servo.cal = updated(servo.cal, move, servo.image() - before)
         servo.moves += 1
         ctx.call("hand-move-above-precise", servo)
         servo = ctx.call("track-blocks", servo, None)

@@ -97,7 +97,10 @@ def view_gap(ctx) -> int:
         if moves == MAX_MOVES:
             raise ModuleFailure("view-gap", f"not level with the table block after {MAX_MOVES} moves "
                                             f"(its top face still {100 * share:.0f} % of its outline)")
-        ctx.call("head-vertical", -min(MAX_STEP, max(MIN_STEP, STEP_PER_SHARE * share)))
+        try:
+            ctx.call("head-vertical", -min(MAX_STEP, max(MIN_STEP, STEP_PER_SHARE * share)))
+        except ModuleFailure:
+            break           # the head can come no lower this way: look for the least in small steps
         moves += 1
     # fine: down in small steps through the face's plane, where the share is least; back to the least
     seen_at = [(0, share)]
