@@ -63,6 +63,7 @@ def test_summary_counts_the_interval_and_the_taxonomy():
                             "bench": {"runs": 7, "verified": 5}}
     assert s["seeds"] == [1000, 1020]
     assert s["thesis"] == {"runs": 12, "verified": 12, "plans": 6}
+    assert s["cell"] == ""
     assert sorted(t.index for t in seen) == list(range(21))          # every trial reported as it finished
     # one series, in the experiment's order (a stopped experiment has done a prefix), the figures in turn
     assert len(runner.calls) == 1
@@ -122,7 +123,7 @@ def test_two_figures_by_reach_in_a_pool_counted_and_resumed(tmp_path):
     trials, summary = [json.loads(x) for x in lines[-3:-1]], json.loads(lines[-1])
     assert [(t["index"], t["figure"], t["seed"]) for t in trials] == [(0, "chair", 1000), (1, "bathtub", 1001)]
     k = sum(t["verified"] for t in trials)
-    assert summary["n"] == 2 and summary["verified"] == k
+    assert summary["n"] == 2 and summary["verified"] == k and summary["cell"] == "default"
     assert summary["interval"] == [round(x, 4) for x in wilson(k, 2)]
     assert summary["figures"] == {t["figure"]: {"runs": 1, "verified": int(t["verified"])} for t in trials}
     assert sorted(s for g in summary["failures"] for s in g["seeds"]) == [t["seed"] for t in trials

@@ -84,6 +84,7 @@ def trial_from_result(index: int, figure: str, seed: int, result: dict) -> Trial
 class Report:
     trials: tuple[Trial, ...]
     figures: tuple[str, ...]
+    cell: str = ""   #: the cell's name (its file's stem), for the table's heading
 
     def failures(self) -> list[dict[str, Any]]:
         """Failed trials by (module, assumption), most frequent first, with their seeds."""
@@ -110,7 +111,7 @@ class Report:
         return {"n": n, "verified": k, "rate": round(k / n, 4) if n else None,
                 "interval": [round(lo, 4), round(hi, 4)], "failures": self.failures(),
                 "figures": {f: {"runs": r, "verified": v} for f, (r, v) in self.by_figure().items()},
-                "seeds": [self.trials[0].seed, self.trials[-1].seed] if n else None,
+                "seeds": [self.trials[0].seed, self.trials[-1].seed] if n else None, "cell": self.cell,
                 "thesis": {"runs": THESIS_RUNS, "verified": THESIS_VERIFIED, "plans": THESIS_PLANS}}
 
 
@@ -230,7 +231,8 @@ def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], 
             echo(f"{t.figure} seed {t.seed}: " + ("verified" if t.verified else f"{t.module}: {t.message}"))
 
         try:
-            return run(plans, n, first_seed, run_series, done=done, on_trial=on_trial)
+            report = run(plans, n, first_seed, run_series, done=done, on_trial=on_trial)
+            return Report(report.trials, report.figures, Path(cell_path).stem)
         except (engine.TrialCrash, engine.EngineError) as exc:
             raise CommandError(f"error: {exc}", 1) from None
     finally:
@@ -242,7 +244,8 @@ def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], 
 def table(report: Report) -> str:
     """The count per figure and in all, beside the thesis's 12 of 12, and the failures."""
     s = report.summary()
-    lines = ["vision-guided assembly (§4.7): parts disturbed ±30 mm, ±15°; every part acquired by reach", ""]
+    where = f" on the {report.cell} cell" if report.cell else ""
+    lines = [f"vision-guided assembly (§4.7){where}: parts disturbed ±30 mm, ±15°; every part acquired by reach", ""]
     lines.append(f"{'figure':<10} {'runs':>5} {'verified':>9}")
     for fig, (r, v) in report.by_figure().items():
         lines.append(f"{fig:<10} {r:>5} {v:>9}")
