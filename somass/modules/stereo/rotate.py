@@ -131,7 +131,10 @@ def hand_rotate_to_parallel_fixed(ctx, p: BlockHandle, servo: StereoServo) -> fl
         servo.rotations += 1
         theta += d
         total += d
-        t = _tips(ctx, servo, cam, seen[-1][1])
+        # the line's sense from where M says it went, not from the last look: a turn of 40° on the table can
+        # turn the line's image by more than 90° where depth is foreshortened threefold, and the sense taken from
+        # the last look then flips and spoils M (stereo-cell seed 109: not parallel after 4 corrections)
+        t = _tips(ctx, servo, cam, M @ np.array([math.cos(math.radians(theta)), math.sin(math.radians(theta))]))
         if t is None:
             return total        # parallel to an edge square to this camera's view hides a tip: the turn stands
         seen.append((theta, t))
