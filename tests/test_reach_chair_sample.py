@@ -9,10 +9,12 @@ draw's seed below before any of its seeds was run, so that it is nobody's
 choice of easy seeds: ``random.Random(SAMPLE_SEED).sample(range(1000), 10)``.
 (The earlier draw, with 1992, was not reused: its seed 337 was diagnosed on.)
 
-Slow: twenty whole chairs, each about 7 s of CPU on an idle machine.  On the
-default cell the chair failed on several of these seeds when this file was
-written (issue 12, zput "stopped ~30 mm above its place" and others); the
-test says so until the modules are fixed, rather than leaving those seeds out.
+Slow: twenty whole chairs, 174 s of CPU in all when measured (``/usr/bin/time
+-v pytest tests/test_reach_chair_sample.py``, 2026-12-20), over the ~60 s a
+test should take.  When this file was written the reach cell verified on all
+ten seeds and the default cell on nine: seed 300 fails in reach(b2), find-part
+taking another object for the ell, which the hand hides (issue 12, task A's);
+the test says so until the modules are fixed, rather than leaving the seed out.
 """
 import random
 from pathlib import Path
