@@ -84,15 +84,29 @@ _ALBEDO_BGR = np.array(list(ALBEDO.values()), dtype=float)
 _ALBEDO_GREY = _ALBEDO_BGR @ np.array([[0.114], [0.587], [0.299]])   # as grey() weighs them
 
 
+def _extremes(polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each polygon's (m×k×2) least and greatest x and y (m×2 each).
+
+    A quadrilateral's by three elementwise minima and maxima: numpy's reduction
+    over the middle axis sets up a buffered iterator that costs more than the
+    work, twice a frame (the values are the same, min and max being exact).
+    """
+    if polys.shape[1] != 4:
+        return polys.min(axis=1), polys.max(axis=1)
+    a, b, c, d = polys[:, 0], polys[:, 1], polys[:, 2], polys[:, 3]
+    return np.minimum(np.minimum(a, b), np.minimum(c, d)), np.maximum(np.maximum(a, b), np.maximum(c, d))
+
+
 def _inside(polys: np.ndarray, w: int, h: int) -> np.ndarray:
     """Which polygons (m×k×2, px) overlap the w×h image at all (their bounding box does)."""
-    lo, hi = polys.min(axis=1), polys.max(axis=1)
+    lo, hi = _extremes(polys)
     return (hi[:, 0] >= -1) & (hi[:, 1] >= -1) & (lo[:, 0] <= w) & (lo[:, 1] <= h)
 
 
 def _touching(polys: np.ndarray, bounds: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
     """Which polygons (m×k×2, fixed-point px) may touch a pixel of a clip, given as :func:`_clip_bounds` of it."""
-    return ((polys.max(axis=1) >= bounds[0]) & (polys.min(axis=1) < bounds[1])).all(axis=1)
+    lo, hi = _extremes(polys)
+    return ((hi >= bounds[0]) & (lo < bounds[1])).all(axis=1)
 
 
 def _clip_bounds(clip: tuple[int, int, int, int]) -> tuple[np.ndarray, np.ndarray]:
