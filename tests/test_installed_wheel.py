@@ -2,8 +2,11 @@
 
 The rest of the suite runs from the checkout, where the bundled data also
 sits beside the source; this test builds a wheel, installs it into a fresh
-virtual environment (``--system-site-packages`` for the dependencies, the
-wheel itself with ``--no-deps --no-index``), and runs the commands the
+virtual environment (the dependencies are the ones this test runs with: the
+running environment's site-packages are put on the new one's path by a
+``.pth`` file, since ``--system-site-packages`` would only see the base
+interpreter's, which need not have them; the wheel itself is installed with
+``--no-deps --no-index``), and runs the commands the
 project is known by from an empty folder holding a decoy ``plans/`` whose
 default cell is broken: a command that looked beside its source or in
 ``./plans`` would fail.
@@ -14,6 +17,7 @@ import json
 import shutil
 import subprocess
 import sys
+import sysconfig
 import venv
 from pathlib import Path
 
@@ -48,8 +52,14 @@ def installed(tmp_path_factory):
     assert build.returncode == 0, build.stdout + build.stderr
     (wheel,) = dist.glob("somass-*.whl")
     env = base / "venv"
-    venv.EnvBuilder(system_site_packages=True, with_pip=True).create(env)
+    venv.EnvBuilder(with_pip=True).create(env)
     py = env / "bin" / "python"
+    site = subprocess.run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    here = sysconfig.get_paths()
+    # Appended after the new venv's own site-packages, so the installed wheel's somass wins; an
+    # editable install's hook in the running environment is not run from a path a .pth adds.
+    Path(site, "_running_env_deps.pth").write_text("\n".join(sorted({here["purelib"], here["platlib"]})) + "\n")
     inst = subprocess.run([str(py), "-m", "pip", "install", "--no-deps", "--no-index", "-q", str(wheel)],
                           capture_output=True, text=True, timeout=COMMAND_TIMEOUT)
     assert inst.returncode == 0, inst.stdout + inst.stderr
