@@ -80,7 +80,7 @@ def pick_using(ctx, p, jacobian):
     servo = StereoServo(hand, cal, jacobian, calibration_moves=made, settle=SETTLE_FIRST)
     ctx.call("hand-move-above-stereo", p, servo)       # a halving and another hand-move-above follow: loosely
     down = ctx.call("hand-move-down-half-stereo", p, servo)
-    servo.settle = SETTLE_LAST
+    servo.settle, servo.verify = SETTLE_LAST, True      # the last: looked at again before the blind part
     ctx.call("hand-move-above-stereo", p, servo)
     # z from the last look above the block, while both cameras still see the fingertips side by side: the
     # rotation turns the hand about the tool point, so it does not change z, but may turn the tips edge-on

@@ -15,6 +15,11 @@ which is mostly the height still between hand and block.  Above the block at
 the start that tolerance is loose (a halving and a second hand-move-above
 follow); after the halving it is half as wide; and the last move made is
 itself a correction, so what is left after it is J's error on a few pixels.
+The last hand-move-above-stereo of a pick (``servo.verify``) does not trust
+its last move: a move made from a good look with a J made 9-13 cm away can
+take the hand millimetres off (J's columns are mended only along the moves
+made), and what follows is blind.  So it looks once more, and goes on while
+that look asks for a step of more than :data:`CHECK_PX`.
 A fixed pixel threshold asks the first hand-move-above, 14 cm up, for an
 alignment its J cannot give (the direction of J's m3 column is known to a
 degree or two, which over 180 px of height is several pixels): on seeds 0-19
@@ -41,6 +46,10 @@ STOP_PX = 0.6          #: pixels: a step whose predicted image motion is smaller
 #: is about 1.3 px): the last at 0.06 left grasps 1.43 mm off (mean) in 5.7 moves, at 0.03 1.19 mm in 6.8
 SETTLE_FIRST = 0.06
 SETTLE_LAST = 0.03
+#: pixels: the last hand-move-above-stereo of a pick (``servo.verify``) looks again after its "no movement" and
+#: stops only when the step that look asks for would move the image by less than this.  Tried once, at 1.0, on
+#: stereo-cell seeds 120-134 (45 grasps): 1.26 -> 1.04 mm mean, max 6.31 -> 2.70 mm, 6.27 -> 6.84 moves a pick
+CHECK_PX = 1.0
 MAX_MOVES = 16         #: hand-move-above-stereo gives up after this many moves
 MIN_GAIN = 0.25        #: the least share of J⁻¹'s step a move takes once steps stop closing in
 #: A servo step is cut to this share of the image error's length when J⁻¹ asks for more than the
@@ -83,6 +92,7 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
     gain, last = 1.0, None
     made, before = None, None
     shift = 0.0
+    checking = False
     for moves in range(MAX_MOVES):
         x = error(ctx, p, servo, expect)
         if made is not None:
@@ -94,7 +104,7 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
         v[2] = 0.0
         seen = servo.cal.full @ v
         shift = float(np.linalg.norm(seen[:3]))
-        if shift < STOP_PX:
+        if shift < STOP_PX or (checking and shift < CHECK_PX):
             return moves
         if last is not None and shift > 0.7 * last:
             gain = max(MIN_GAIN, 0.5 * gain)    # not closing in: backlash or a J made elsewhere; take smaller steps
@@ -110,6 +120,11 @@ def hand_move_above_stereo(ctx, p: BlockHandle, servo: StereoServo) -> int:
             # no movement: the move just made was within the tolerance of the distance still to go (the next
             # module finds the hand again; J says the move left the height, m3 of J⁻¹ x, as it was)
             servo.error = x - expect
+            if servo.verify:
+                # the last one: look again before the blind part, and go on while that look asks for more than
+                # CHECK_PX (a move J mispredicted far from where J was made is caught here, not in the grasp)
+                checking = True
+                continue
             return moves + 1
     raise ModuleFailure("hand-move-above-stereo", f"the servo did not converge in {MAX_MOVES} moves "
                                                   f"(still {shift:.1f} px to go; J: condition {servo.cal.condition:.1f})")

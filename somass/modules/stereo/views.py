@@ -138,6 +138,9 @@ class StereoServo:
     rotations: int = 0
     #: hand-move-above-stereo's "no movement": a move under this share of the image error (``servo.SETTLE_*``)
     settle: float = 0.03
+    #: hand-move-above-stereo looks again after its "no movement" and goes on until a look asks for under a pixel
+    #: (the last one of a pick: what follows is blind; ``servo.CHECK_PX``)
+    verify: bool = False
     #: the last image error (x_L, x_R, y_L, y_R) hand-move-above-stereo saw, block minus hand
     error: np.ndarray | None = None
     log: list[str] = field(default_factory=list)
