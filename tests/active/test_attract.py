@@ -86,3 +86,37 @@ def test_a_bottom_edge_that_looks_vertical_is_not_taken_for_one():
 
 def test_the_foreshortening_of_a_square_seen_straight_down_is_one():
     assert foreshortening(np.array([50.0, 0.0]), np.array([0.0, 50.0])) == pytest.approx(1.0)
+
+
+def _level_edge_broken_at(x_break: float, slope_deg: float = -3.0, k: float = 0.6) -> Shape:
+    """A cube turned square to the camera whose one level bottom edge the outline's polygon broke in two at
+    its lowest point (what seed 108 showed): two nearly parallel pieces, and the vertical edges above."""
+    t = math.tan(math.radians(slope_deg))
+    a, b = np.array([140.0, 220.0 + 60 * t]), np.array([200.0 + x_break, 220.0 + (60 + x_break) * t + 1.5])
+    c = np.array([260.0, 220.0 + 120 * t])
+    up = np.array([0.0, -60.0])
+    poly = np.array([b, c, c + up, a + up, a])
+    cx, cy = poly.mean(axis=0)
+    return Shape((float(cx), float(cy - 10.0)), 1000.0, (0, 0, 1, 1), poly, (1.0, 1.0, 0.0))
+
+
+@pytest.mark.parametrize("x_break", [-30.0, 0.0, 25.0])
+def test_a_level_edge_broken_in_two_is_one_edge_not_a_flat_view(x_break):
+    """Two nearly parallel pieces are not the images of perpendicular edges (those meet at 2·atan(k) or more):
+    taken as a pair they gave k ≈ 0 and a yaw near 45° (seed 108).  Merged, the block reads as one level edge."""
+    shape = _level_edge_broken_at(x_break)
+    with pytest.raises(ValueError, match="only one bottom edge"):
+        rectified_yaw(shape)
+    got, k = rectified_yaw(shape, 0.6)
+    assert k == 0.6 and abs(got) < 6.0
+
+
+def test_two_blocks_showing_one_edge_each_are_compared_with_a_k_seen_before():
+    """Neither block shows two bottom edges: without a k the module cannot rectify (it turns the held block
+    to show two); with the k a look from this view measured, the misalignment is read."""
+    from somass.modules.active.rotate_block import misalignment
+    table, held = cube_bottom(5.0, 0.9), cube_bottom(12.0, 0.9)
+    with pytest.raises(ValueError, match="only one bottom edge"):
+        misalignment(held, table)
+    d = misalignment(held, table, 0.9)
+    assert abs(abs(d) - 7.0) < 0.5

@@ -35,6 +35,13 @@ MAX_TURNS = 6            #: turns before the module gives up
 FIRST_TURN_LIMIT = 30.0  #: degrees: the first turn, made before the wrist's sense is known, is at most this
 #: A bottom edge shorter than this share of the block's longer one is foreshortened too far to rectify by.
 SHORT_SHARE = 0.25
+#: degrees: two "bottom edges" whose image lines are nearer parallel than this are one edge the outline's
+#: polygon broke at its lowest point.  Perpendicular horizontal edges seen k-foreshortened meet in the image at
+#: 2·atan(k) or more (53° at k = 0.5), so nothing real is merged; seed 108 (diagnosis) read a level edge
+#: broken in two (-3.6° and 177°) as k ≈ 0 and a yaw of 42.6°, and turned six times without converging.
+SPLIT_EDGE_DEG = 20.0
+#: degrees: a turn made only so that the held block shows a second bottom edge, when neither block does.
+SHOW_TURN = 30.0
 
 
 def _wrap90(a: float) -> float:
@@ -45,6 +52,12 @@ def _wrap90(a: float) -> float:
 def _line(e) -> np.ndarray:
     d = np.asarray(e[1], float) - np.asarray(e[0], float)
     return -d if d[0] < 0 else d
+
+
+def _line_angle(a: np.ndarray, b: np.ndarray) -> float:
+    """Degrees (0–90) between the lines along *a* and *b*."""
+    c = abs(float(a @ b)) / max(float(np.hypot(*a) * np.hypot(*b)), 1e-9)
+    return math.degrees(math.acos(min(1.0, c)))
 
 
 def foreshortening(e1: np.ndarray, e2: np.ndarray) -> float:
@@ -66,6 +79,8 @@ def rectified_yaw(shape: Shape, k_default: float | None = None) -> tuple[float, 
     if not edges:
         raise ValueError("no bottom edge seen")
     lines = [_line(e) for e in edges]
+    if len(lines) > 1 and _line_angle(lines[0], lines[1]) < SPLIT_EDGE_DEG:
+        lines = [lines[0] + lines[1] if float(lines[0] @ lines[1]) > 0 else lines[0] - lines[1]]
     e1 = lines[0]
     e2 = lines[1] if len(lines) > 1 and np.hypot(*lines[1]) >= SHORT_SHARE * np.hypot(*e1) else None
     if e2 is not None:
@@ -82,18 +97,33 @@ def rectified_yaw(shape: Shape, k_default: float | None = None) -> tuple[float, 
     return _wrap90(math.degrees(math.atan2(s, c)) / 4.0), k
 
 
-def misalignment(held: Shape, table: Shape) -> float:
+def misalignment(held: Shape, table: Shape, k_known: float | None = None) -> float:
     """Degrees (modulo 90, rectified) the held block is turned from the table block; ValueError if unseen.
 
     A block that shows one bottom edge is rectified by the other's k (the two are seen from nearly the
-    same direction)."""
+    same direction), or, when neither shows two, by *k_known* (a k this camera measured in an earlier look
+    from the same view)."""
+    return _wrap90(_yaws(held, table, k_known)[0])
+
+
+def _yaws(held: Shape, table: Shape, k_known: float | None = None) -> tuple[float, float | None]:
+    """(table yaw − held yaw, the k one of the blocks showed, or None) in degrees."""
     try:
         yt, kt = rectified_yaw(table)
         yh, _ = rectified_yaw(held, kt)
+        return yt - yh, kt
     except ValueError:
+        pass
+    try:
         yh, kh = rectified_yaw(held)
         yt, _ = rectified_yaw(table, kh)
-    return _wrap90(yt - yh)
+        return yt - yh, kh
+    except ValueError:
+        if k_known is None:
+            raise
+    yt, _ = rectified_yaw(table, k_known)
+    yh, _ = rectified_yaw(held, k_known)
+    return yt - yh, None
 
 
 def _clearest(servo: BlockServo) -> str:
@@ -123,23 +153,43 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     arm = ctx.hand()
     servo = ctx.call("track-blocks", servo, None)
     cam = _clearest(servo)
+    total = 0.0
     try:
         misalignment(servo.held[cam].shape, servo.table[cam].shape)
     except ValueError:
-        cam = next(c for c in CAMERAS if c != cam)      # the other camera may see both bottom edges
+        other = next(c for c in CAMERAS if c != cam)      # the other camera may see both bottom edges
+        try:
+            misalignment(servo.held[other].shape, servo.table[other].shape)
+            cam = other
+        except ValueError:
+            # Neither camera sees a block's two bottom edges (both turned near square to the cameras, seen from
+            # high: seed 102, diagnosis).  Turn the held block so that it shows two: its k then rectifies both.
+            ctx.call("hand-rotate", SHOW_TURN)
+            arm.wait()
+            servo.rotations += 1
+            total += SHOW_TURN
+            servo = ctx.call("track-blocks", servo, None)
+            cam = _clearest(servo)
     sense = 1.0           # image yaw per wrist degree: learnt from the first turn
-    total = 0.0
     d = 0.0
+    k_known: float | None = None
+    last: float | None = None
+    gain = 1.0
     for turn in range(MAX_TURNS + 1):
         try:
-            d = misalignment(servo.held[cam].shape, servo.table[cam].shape)
+            d, k = _yaws(servo.held[cam].shape, servo.table[cam].shape, k_known)
+            d = _wrap90(d)
+            k_known = k if k is not None else k_known
         except ValueError as exc:
             raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
         if abs(d) < PARALLEL_TOL:
             return total
         if turn == MAX_TURNS:
             break
-        a = d / sense
+        if last is not None and d * last < 0:
+            gain = max(0.5, 0.7 * gain)    # overshot: the readings scatter by a few degrees (seed 110)
+        last = d
+        a = gain * d / sense
         if turn == 0:
             a = max(-FIRST_TURN_LIMIT, min(FIRST_TURN_LIMIT, a))
         ctx.call("hand-rotate", a)
@@ -148,7 +198,7 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
         total += a
         servo = ctx.call("track-blocks", servo, None)
         try:
-            d_after = misalignment(servo.held[cam].shape, servo.table[cam].shape)
+            d_after = misalignment(servo.held[cam].shape, servo.table[cam].shape, k_known)
         except ValueError as exc:
             raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
         if turn == 0:
