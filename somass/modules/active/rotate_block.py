@@ -42,9 +42,6 @@ SHORT_SHARE = 0.25
 SPLIT_EDGE_DEG = 20.0
 #: degrees: a turn made only so that the held block shows a second bottom edge, when neither block does.
 SHOW_TURN = 30.0
-#: degrees: the two cameras' readings are averaged when they agree within this (unfitted: a few times a
-#: reading's scatter).
-AGREE_DEG = 8.0
 #: degrees: after the last turn, readings that have crossed parallel (the turns damped) and lie within this
 #: are as near as the looks can tell (twice the tolerance; the reading's scatter is 3-5°, diagnosis seed 110).
 SETTLED_DEG = 2.0 * PARALLEL_TOL
@@ -132,18 +129,6 @@ def _yaws(held: Shape, table: Shape, k_known: float | None = None) -> tuple[floa
     return yt - yh, None
 
 
-def _with_other(servo: BlockServo, cam: str, d: float) -> float:
-    """*d* (the misalignment read in *cam*) averaged with the other camera's reading where that camera reads
-    one by itself within :data:`AGREE_DEG` of it: one camera's reading scatters by a few degrees from look to
-    look (the fingers notch the held block's outline; seed 110 read -3.2, 7.2, -6.0, 1.7 between turns)."""
-    other = next(c for c in CAMERAS if c != cam)
-    try:
-        e = misalignment(servo.held[other].shape, servo.table[other].shape)
-    except ValueError:
-        return d
-    return 0.5 * (d + e) if abs(_wrap90(e - d)) < AGREE_DEG else d
-
-
 def _clearest(servo: BlockServo) -> str:
     """The camera that sees the table block's bottom edges most clearly: the longer of its two shorter edges."""
     def score(cam: str) -> float:
@@ -200,7 +185,6 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
             k_known = k if k is not None else k_known
         except ValueError as exc:
             raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
-        d = _with_other(servo, cam, d)
         if abs(d) < PARALLEL_TOL:
             return total
         if turn == MAX_TURNS:
