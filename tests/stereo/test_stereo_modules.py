@@ -1,6 +1,8 @@
 """Chapter 5's modules on the stereo cell: convergence from seeded starts and named failures (thesis §5, §7.4)."""
 from __future__ import annotations
 
+import random
+
 import numpy as np
 import pytest
 
@@ -85,7 +87,12 @@ def test_pick_refuses_a_location_for_a_handle():
         Context(c.devices).call("pick", c.locations["place"])
 
 
-@pytest.mark.parametrize("seed", [3, 21])
+#: Seeds 3 and 21 were the development seeds; the rest a seeded draw from 0-999, fixed before any run:
+#: ``sorted(random.Random(20261220).sample(range(1000), 4))``.
+SAMPLE = [3, 21, *sorted(random.Random(20261220).sample(range(1000), 4))]
+
+
+@pytest.mark.parametrize("seed", SAMPLE)
 def test_stack_blocks_builds_a_stack_that_scores_verified(seed):
     c = build(CELL, seed)
     ctx = Context(c.devices)
