@@ -257,6 +257,12 @@ def _lift_and_open(ctx, top: float) -> None:
     gripper.wait()
 
 
+class OffTheFace(ModuleFailure):
+    """The closed fingers found no top face inside the edge the camera saw (:func:`crossing`'s first failure):
+    a caller that touched off to one side of the camera's point may be past the face's side and can feel
+    for the face's middle instead (hand-feel-parallel)."""
+
+
 def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str,
              search: float = EDGE_SEARCH, res: float = EDGE_RES) -> float:
     """How far beyond *base* along *outward* (mm) the top face's far edge is, felt with the closed fingers.
@@ -288,8 +294,8 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
         while True:
             lo, hi = lo - search, lo
             if -lo > EDGE_REACH:
-                raise ModuleFailure(module, f"the fingers are not on the top face {EDGE_REACH:.0f} mm "
-                                            "inside the edge the camera saw")
+                raise OffTheFace(module, f"the fingers are not on the top face {EDGE_REACH:.0f} mm "
+                                         "inside the edge the camera saw")
             if on(lo):
                 break
     elif on(hi):
@@ -356,9 +362,19 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
             out = sign * ax
             # the two touches either side of the camera's point, or of the face's middle once it is felt
             mid = base if middle is None else base + float((middle - base) @ ay) * ay
-            w1 = crossing(ctx, top, out, mid + SIDE * ay, "hand-feel-parallel", res=SIDE_RES)
-            w2 = w1 + crossing(ctx, top, out, mid - SIDE * ay + w1 * out, "hand-feel-parallel",
-                               search=SIDE_SEARCH, res=SIDE_RES)
+            try:
+                w1 = crossing(ctx, top, out, mid + SIDE * ay, "hand-feel-parallel", res=SIDE_RES)
+                w2 = w1 + crossing(ctx, top, out, mid - SIDE * ay + w1 * out, "hand-feel-parallel",
+                                   search=SIDE_SEARCH, res=SIDE_RES)
+            except OffTheFace:
+                if middle is not None:
+                    raise
+                # SIDE to one side of the camera's point is past the face's side (the camera's point was near
+                # a corner of the face: default seed 396's l1ell): feel for the face's middle, then again
+                middle = _face_middle(ctx, top, base - 0.5 * ctx.cube * out, ay)
+                gripper.close()
+                gripper.wait()
+                continue
             felt = mid + 0.5 * (w1 + w2) * out            # the edge's point across from *mid*
             angle = math.degrees(math.atan2(-sign * (w1 - w2), 2.0 * SIDE))
             # the edge's point on the line through the camera's point, across the edge (reach's lateral place)
