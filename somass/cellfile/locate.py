@@ -10,6 +10,7 @@ closest table that is: ``parts.b4`` for ``parts.b4.get``, else line 1.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 _BARE = re.compile(r"[A-Za-z0-9_-]+")
@@ -54,14 +55,21 @@ def _split_key(s: str) -> tuple[list[str], int] | None:
         return parts, i
 
 
-def _value_depth(s: str, depth: int, in_ml: str | None) -> tuple[int, str | None]:
-    """Bracket depth after scanning *s* (a line's value part), and an open multi-line string's quote."""
-    i, n = 0, len(s)
+def _scan_value(s: str, start: int, in_ml: str | None,
+                on_bracket: Callable[[str, int], None]) -> str | None:
+    """Walk a line's value part from *start*, calling *on_bracket(char, index)* for each bracket outside strings and comments.
+
+    Returns the quote of a multi-line string still open at the end of the
+    line (or None), so the caller can carry it to the next line.  One walker
+    serves both the key index and the nesting guard, so the two can never
+    disagree about what is inside a string.
+    """
+    i, n = start, len(s)
     while i < n:
         if in_ml:
             j = s.find(in_ml, i)
             if j < 0:
-                return depth, in_ml
+                return in_ml
             i, in_ml = j + 3, None
             continue
         c = s[i]
@@ -77,12 +85,21 @@ def _value_depth(s: str, depth: int, in_ml: str | None) -> tuple[int, str | None
                 j += 2 if (c == '"' and s[j] == "\\") else 1
             i = j + 1
             continue
-        if c in "[{":
-            depth += 1
-        elif c in "]}":
-            depth = max(0, depth - 1)
+        if c in "[]{}":
+            on_bracket(c, i)
         i += 1
-    return depth, in_ml
+    return in_ml
+
+
+def _value_depth(s: str, depth: int, in_ml: str | None) -> tuple[int, str | None]:
+    """Bracket depth after scanning *s* (a line's value part), and an open multi-line string's quote."""
+    box = [depth]
+
+    def on_bracket(c: str, _i: int) -> None:
+        box[0] = box[0] + 1 if c in "[{" else max(0, box[0] - 1)
+
+    in_ml = _scan_value(s, 0, in_ml, on_bracket)
+    return box[0], in_ml
 
 
 @dataclass(frozen=True)
@@ -149,7 +166,19 @@ def deepest_nesting(text: str, limit: int | None = None) -> tuple[int, int, int]
     it can be asked before ``tomllib`` (which recurses) sees the text.
     """
     best = (0, 1, 1)
-    depth, in_ml = 0, None
+    depth, ln = 0, 1
+    in_ml: str | None = None
+
+    def on_bracket(c: str, i: int) -> None:
+        nonlocal depth, best
+        if c in "[{":
+            depth += 1
+            if depth > best[0]:
+                past = limit is not None and best[0] > limit
+                best = (depth, best[1], best[2]) if past else (depth, ln, i + 1)
+        else:
+            depth = max(0, depth - 1)
+
     for ln, line in enumerate(text.splitlines(), start=1):
         start = 0
         if not depth and not in_ml:
@@ -160,33 +189,5 @@ def deepest_nesting(text: str, limit: int | None = None) -> tuple[int, int, int]
             if eq < 0:
                 continue
             start = len(line) - len(stripped) + eq + 1
-        i, n = start, len(line)
-        while i < n:
-            if in_ml:
-                j = line.find(in_ml, i)
-                if j < 0:
-                    break
-                i, in_ml = j + 3, None
-                continue
-            c = line[i]
-            if c == "#":
-                break
-            if line.startswith('"""', i) or line.startswith("\'\'\'", i):
-                in_ml = line[i:i + 3]
-                i += 3
-                continue
-            if c in "\"'":
-                j = i + 1
-                while j < n and line[j] != c:
-                    j += 2 if (c == '"' and line[j] == "\\") else 1
-                i = j + 1
-                continue
-            if c in "[{":
-                depth += 1
-                if depth > best[0]:
-                    past = limit is not None and best[0] > limit
-                    best = (depth, best[1], best[2]) if past else (depth, ln, i + 1)
-            elif c in "]}":
-                depth = max(0, depth - 1)
-            i += 1
+        in_ml = _scan_value(line, start, in_ml, on_bracket)
     return best
