@@ -17,51 +17,11 @@ from somass.modules.stereo.calibrate import MAX_CONDITION, jacobian, updated
 from somass.modules.stereo.views import Calibration
 from somass.registry import ModuleFailure
 
+from .fakes import FakeArm, FakeClock, FakeGripper
+
 BASE = np.array([200.0, 300.0, 150.0, 160.0])
 SIDE = 8      # px, a fingertip square
 SPREAD = 20   # px from the tool point's image to each tip
-
-
-class FakeClock:
-    now = 0.0
-
-    def sleep(self, dt):
-        self.now += dt
-
-
-class FakeArm:
-    def __init__(self):
-        self.m = np.zeros(3)
-        self.moving = False
-
-    def move_motors(self, dm1=0.0, dm2=0.0, dm3=0.0):
-        self.m = self.m + np.array([dm1, dm2, dm3])
-
-    def rotate(self, angle):
-        pass
-
-    def motors(self):
-        return (*self.m, 0.0)
-
-    def wait(self):
-        pass
-
-    def here(self):
-        raise AssertionError("calibrate must not ask where the hand is")
-
-
-class FakeGripper:
-    holding = False
-    width = 60.0
-
-    def open(self):
-        pass
-
-    def close(self):
-        pass
-
-    def wait(self):
-        pass
 
 
 class FakeCamera:

@@ -37,6 +37,8 @@ from somass.modules.stereo.views import Calibration
 from somass.registry import ModuleFailure
 from sim.solid import Solid
 
+from .fakes import FakeArm, FakeClock, FakeGripper
+
 CELL = "plans/cells/stereo-triangles.toml"
 STRIDE = 2          #: pixels between the reference's rays
 
@@ -220,55 +222,6 @@ def test_a_fingertip_is_not_a_triangle():
 # --- the servo on a fake cell -----------------------------------------------------------------------------------
 
 HAND0 = np.array([230.0, 260.0, 150.0, 155.0])     #: the hand's tip's image (x_L, x_R, y_L, y_R) at m = 0
-
-
-class FakeClock:
-    now = 0.0
-
-    def sleep(self, dt):
-        self.now += dt
-
-
-class FakeArm:
-    """Motors that move the hand's card in the images by F m; *stuck* motors stop moving after calibration."""
-
-    def __init__(self):
-        self.m = np.zeros(3)
-        self.moving = False
-        self.stuck: tuple[int, ...] = ()
-        self.calls = 0
-
-    def move_motors(self, dm1=0.0, dm2=0.0, dm3=0.0):
-        self.calls += 1
-        dm = np.array([dm1, dm2, dm3], dtype=float)
-        if self.calls > 3:
-            dm[list(self.stuck)] = 0.0
-        self.m = self.m + dm
-
-    def rotate(self, angle):
-        pass
-
-    def motors(self):
-        return (*self.m, 0.0)
-
-    def wait(self):
-        pass
-
-    def here(self):
-        raise AssertionError("the triangles' modules must not ask where the hand is")
-
-
-class FakeGripper:
-    holding = False
-
-    def open(self):
-        pass
-
-    def close(self):
-        pass
-
-    def wait(self):
-        pass
 
 
 class FakeCamera:
