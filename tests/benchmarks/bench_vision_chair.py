@@ -13,15 +13,16 @@ functions that took the most time.
 
 ``--against REV`` measures a speed-up as a ratio under the same load: each
 seed runs in two child processes, alternately, one on the tree as it is and
-one with the simulator files named by ``--files`` (default: all of ``sim/``
-that differ from REV) taken from git revision REV, everything else (the
+one with the simulator and vision files named by ``--files`` (default: all of
+``sim/`` and ``somass/vision/`` that differ from REV) taken from git revision REV, everything else (the
 modules other engineers change meanwhile) the same.  Each row says whether
 the two runs ended in the same world to the bit (a digest of every part's
 pose, the hand's pose, the clock and the frame count), which is what a
-"same bits" optimisation must show.
+"same bits" optimisation must show; ``--pixels`` adds a CRC of every frame
+rendered to it (so a changed picture that changed no decision shows too).
 
     python tests/benchmarks/bench_vision_chair.py [--seeds 4,5,6] [--cell FILE] [--repeat N] [--profile]
-    python tests/benchmarks/bench_vision_chair.py --against REV [--files sim/pushers.py,sim/render.py@REV2,...] [--seeds ...]
+    python tests/benchmarks/bench_vision_chair.py --against REV [--files sim/pushers.py,sim/render.py@REV2,...] [--seeds ...] [--pixels]
 """
 from __future__ import annotations
 
@@ -37,7 +38,10 @@ import subprocess
 import sys
 import tempfile
 import time
+import zlib
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 CHAIR = ROOT / "plans" / "shapes" / "chair.shape"
@@ -52,12 +56,20 @@ def plan_chair(directory: str) -> str:
 
 
 class FrameCount:
-    """Counts the frames every renderer draws while it is installed (a wrapper round ``Renderer.render``)."""
+    """Counts the frames every renderer draws while it is installed (a wrapper round ``Renderer.render``).
 
-    def __init__(self) -> None:
+    With *pixels*, also a CRC of every frame's bytes in order (``crc``): two
+    runs with the same CRC saw the same pictures, which is what a "same bits"
+    change to the renderer or the vision must show (the end-of-run digest
+    alone would miss a changed frame that changed no decision).
+    """
+
+    def __init__(self, pixels: bool = False) -> None:
         from sim.render import Renderer
 
         self.frames = 0
+        self.crc = 0
+        self._pixels = pixels
         self._cls = Renderer
         self._render = Renderer.render
 
@@ -66,7 +78,11 @@ class FrameCount:
 
         def counted(renderer, *args, **kwargs):
             self.frames += 1
-            return render(renderer, *args, **kwargs)
+            img = render(renderer, *args, **kwargs)
+            if self._pixels:
+                self.crc = zlib.crc32(repr(img.shape).encode(), self.crc)
+                self.crc = zlib.crc32(np.ascontiguousarray(img).data, self.crc)
+            return img
 
         self._cls.render = counted
         return self
@@ -84,18 +100,20 @@ def warm_up(plan: str, cell: str | None) -> None:
     build(str(prepared.cell_path), 0).rig.camera.grab()
 
 
-def digest(world, frames: int) -> str:
-    """The end of a run to the bit: every part's pose, the hand's pose, the clock and the frames drawn."""
+def digest(world, frames: int, crc: int | None = None) -> str:
+    """The end of a run to the bit: every part's pose, the hand's pose, the clock and the frames drawn (and their CRC)."""
     h = hashlib.sha256()
     for name in sorted(world.parts):
         h.update(name.encode())
         h.update(world.part_pose(name).matrix.tobytes())
     h.update(world.hand_pose.matrix.tobytes())
     h.update(repr((world.now, frames, len(world.events))).encode())
+    if crc is not None:
+        h.update(repr(crc).encode())
     return h.hexdigest()[:16]
 
 
-def one_chair(plan: str, seed: int, cell: str | None) -> dict:
+def one_chair(plan: str, seed: int, cell: str | None, pixels: bool = False) -> dict:
     """Run the plan on *seed*; its verdict, wall and CPU seconds, frames rendered, simulated seconds and digest."""
     from somass.cli import open_session
     from somass.run import run_trial
@@ -107,23 +125,31 @@ def one_chair(plan: str, seed: int, cell: str | None) -> dict:
         opened.append(session)
         return session
 
-    with FrameCount() as fc:
+    with FrameCount(pixels) as fc:
         w, c = time.perf_counter(), time.process_time()
         summary = run_trial(plan, recording_open, cell=cell, shape=str(CHAIR), seed=seed)
         cpu, wall = time.process_time() - c, time.perf_counter() - w
     return {"seed": seed, "verified": bool(summary.get("verified")), "wall": wall, "cpu": cpu,
             "frames": fc.frames, "sim": float(summary.get("sim_time_s") or 0.0),
-            "digest": digest(opened[-1].cell.world, fc.frames) if opened else "",
+            "digest": digest(opened[-1].cell.world, fc.frames, fc.crc if pixels else None) if opened else "",
             "failed": "" if summary.get("verified") else str(summary.get("error") or summary.get("reasons"))[:70]}
 
 
 def reference_tree(rev: str, files: list[str] | None, directory: str) -> list[str]:
-    """A copy of ``sim/`` in *directory* with *files* (default: those that differ from *rev*) as they were at *rev*."""
+    """A copy of ``sim/`` (and ``somass/``) in *directory* with *files* as they were at *rev*.
+
+    The default *files* are those of ``sim/`` and ``somass/vision/`` that
+    differ from *rev*.  ``somass/`` is copied whole from the tree (the modules
+    other engineers change meanwhile stay the same in both runs) and put
+    first on the reference child's path, over the editable install.
+    """
     import shutil
 
-    shutil.copytree(ROOT / "sim", os.path.join(directory, "sim"), ignore=shutil.ignore_patterns("__pycache__"))
+    ignore = shutil.ignore_patterns("__pycache__")
+    shutil.copytree(ROOT / "sim", os.path.join(directory, "sim"), ignore=ignore)
+    shutil.copytree(ROOT / "somass", os.path.join(directory, "somass"), ignore=ignore)
     if files is None:
-        out = subprocess.run(["git", "diff", "--name-only", rev, "--", "sim"], cwd=ROOT, check=True,
+        out = subprocess.run(["git", "diff", "--name-only", rev, "--", "sim", "somass/vision"], cwd=ROOT, check=True,
                              capture_output=True, text=True).stdout
         files = [f for f in out.split() if f.endswith(".py")]
     for spec in files:
@@ -139,30 +165,32 @@ def reference_tree(rev: str, files: list[str] | None, directory: str) -> list[st
     return files
 
 
-def child(plan: str, seeds: list[int], cell: str | None, repeat: int) -> None:
+def child(plan: str, seeds: list[int], cell: str | None, repeat: int, pixels: bool) -> None:
     """Child mode of --against: warm up, run the seeds, print one JSON line per seed."""
     import sim
+    import somass
 
     warm_up(plan, cell)
     for seed in seeds:
         best = None
         for _ in range(max(1, repeat)):
-            r = one_chair(plan, seed, cell)
+            r = one_chair(plan, seed, cell, pixels)
             if best is None or r["cpu"] < best["cpu"]:
                 best = r
         best["sim_package"] = os.path.dirname(sim.__file__)
+        best["somass_package"] = os.path.dirname(somass.__file__)
         print(json.dumps(best), flush=True)
 
 
 def against(rev: str, files: list[str] | None, plan: str, seeds: list[int], cell: str | None, repeat: int,
-            tmp: str) -> None:
+            tmp: str, pixels: bool = False) -> None:
     """Each seed in two child processes, alternately on the reference tree and on this one; the ratios."""
     ref_dir = os.path.join(tmp, "reference")
     os.makedirs(ref_dir)
     taken = reference_tree(rev, files, ref_dir)
-    print(f"reference: sim/ with {', '.join(taken) or 'nothing'} as at {rev}")
+    print(f"reference: sim/ and somass/ with {', '.join(taken) or 'nothing'} as at {rev}")
     base = [sys.executable, __file__, "--child", "--plan", plan, "--repeat", str(repeat)] + \
-        (["--cell", cell] if cell else [])
+        (["--cell", cell] if cell else []) + (["--pixels"] if pixels else [])
 
     def run(which: str, seed: int) -> dict:
         env = dict(os.environ)
@@ -171,8 +199,9 @@ def against(rev: str, files: list[str] | None, plan: str, seeds: list[int], cell
         out = subprocess.run(base + ["--seeds", str(seed)], env=env, check=True, capture_output=True, text=True)
         row = json.loads(out.stdout.strip().splitlines()[-1])
         want = ref_dir if which == "reference" else str(ROOT)
-        if not row["sim_package"].startswith(want):
-            raise SystemExit(f"the {which} child imported sim from {row['sim_package']}, not {want}")
+        for package in ("sim", "somass"):
+            if not row[f"{package}_package"].startswith(want):
+                raise SystemExit(f"the {which} child imported {package} from {row[package + '_package']}, not {want}")
         return row
 
     print(f"{'seed':>5} {'ref CPU':>7} {'new CPU':>7} {'ratio':>6} {'ref wall':>8} {'new wall':>8} {'frames':>6} "
@@ -212,18 +241,20 @@ def main() -> None:
     ap.add_argument("--profile", action="store_true", help="print the top functions by own time")
     ap.add_argument("--against", metavar="REV", help="ratio against sim/ files as at git revision REV")
     ap.add_argument("--files", help="with --against: comma-separated sim/ files to take from REV (FILE@REV2: from REV2)")
+    ap.add_argument("--pixels", action="store_true",
+                    help="the digest includes a CRC of every frame rendered (slower; for same-bits checks)")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--plan", help=argparse.SUPPRESS)
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
     if a.child:
-        child(a.plan, seeds, a.cell, a.repeat)
+        child(a.plan, seeds, a.cell, a.repeat, a.pixels)
         return
     with tempfile.TemporaryDirectory() as tmp:
         plan = plan_chair(tmp)
         if a.against:
             files = [f.strip() for f in a.files.split(",") if f.strip()] if a.files else None
-            against(a.against, files, plan, seeds, a.cell, a.repeat, tmp)
+            against(a.against, files, plan, seeds, a.cell, a.repeat, tmp, a.pixels)
             return
         warm_up(plan, a.cell)
         prof = cProfile.Profile() if a.profile else None
@@ -233,7 +264,7 @@ def main() -> None:
             for _ in range(max(1, a.repeat)):
                 if prof is not None:
                     prof.enable()
-                r = one_chair(plan, seed, a.cell)
+                r = one_chair(plan, seed, a.cell, a.pixels)
                 if prof is not None:
                     prof.disable()
                 if best is None or r["cpu"] < best["cpu"]:
