@@ -14,7 +14,6 @@ from sim.active_truth import occluded_cameras
 from somass.cli import cli
 from somass.context import Context
 from somass.data import resolve
-from somass.devices import Camera, CameraHead, Cell
 from somass.experiments import stack_two_blocks as st
 from somass.lang.cellnames import load_cell_names
 from somass.lang.check import check_file
@@ -24,32 +23,12 @@ CELL = "plans/cells/active.toml"
 ROOT = Path(__file__).resolve().parents[2]
 
 
-class Only:
-    """A device that offers only its protocol's members."""
-
-    def __init__(self, device, protocol):
-        self._device = device
-        self._names = {n for n in dir(protocol) if not n.startswith("_")}
-
-    def __getattr__(self, name):
-        if name not in self._names:
-            raise AttributeError(f"{name!r} is not part of the device protocol")
-        return getattr(self._device, name)
-
-
-def strict(c) -> Context:
-    dv = c.devices
-    return Context(Cell(dv.clock, dv.hand, dv.gripper, heads={"adept": Only(dv.heads["adept"], CameraHead)},
-                        cameras={n: Only(dv.cameras[n], Camera) for n in ("left", "right")},
-                        carriers=dict(dv.carriers), primary="left", name="active"))
-
-
 def test_the_bundled_plan_checks_clean_on_its_cell():
     names = load_cell_names(resolve("cell", "active"))
     assert check_file(resolve("plan", "stack-two-blocks"), names=names) == []
 
 
-def test_each_view_reaches_its_condition_on_the_way_to_a_stack():
+def test_each_view_reaches_its_condition_on_the_way_to_a_stack(strict):
     """Seed 4 starts with both cameras seeing the blocks merged."""
     t = trial(CELL, 4)
     c, w = t.cell, t.cell.world

@@ -13,48 +13,26 @@ import pytest
 
 from sim.active_truth import occluded_cameras
 from sim.cell import build
-from somass.context import Context
-from somass.devices import Camera, CameraHead, Cell
 from somass.registry import ModuleFailure
 
 CELL = "plans/cells/active.toml"
 
 
-class Only:
-    """A device that offers only its protocol's members."""
-
-    def __init__(self, device, protocol):
-        self._device = device
-        self._names = {n for n in dir(protocol) if not n.startswith("_")}
-
-    def __getattr__(self, name):
-        if name not in self._names:
-            raise AttributeError(f"{name!r} is not part of the device protocol")
-        return getattr(self._device, name)
-
-
-def strict(c) -> Context:
-    dv = c.devices
-    return Context(Cell(dv.clock, dv.hand, dv.gripper, heads={"adept": Only(dv.heads["adept"], CameraHead)},
-                        cameras={n: Only(dv.cameras[n], Camera) for n in ("left", "right")},
-                        carriers=dict(dv.carriers), primary="left", name="active"))
-
-
 @pytest.mark.parametrize("seed, merged", [(4, ("left", "right")), (11, ("left",)), (21, ("right",))])
-def test_view_separate_resolves_an_occluded_start(seed, merged):
+def test_view_separate_resolves_an_occluded_start(seed, merged, strict):
     c = build(CELL, seed)
     assert occluded_cameras(c) == merged                 # the start is as the table says
     moves = strict(c).call("view-separate")
     assert moves >= 1 and occluded_cameras(c) == ()
 
 
-def test_view_separate_does_nothing_when_nothing_is_merged():
+def test_view_separate_does_nothing_when_nothing_is_merged(strict):
     c = build(CELL, 3)
     assert occluded_cameras(c) == ()
     assert strict(c).call("view-separate") == 0
 
 
-def test_view_facing_squares_the_head_to_the_pair():
+def test_view_facing_squares_the_head_to_the_pair(strict):
     """Facing: both blocks the same distance from the head, to within a few mm (they are 10 cm apart).  Each
     camera is toed in by 13° (verged 38 cm ahead), so the mean of the two cameras' depths is the head's."""
     c = build(CELL, 3)
@@ -78,7 +56,7 @@ def depths(c) -> list[float]:
 
 
 @pytest.mark.parametrize("module", ["view-facing", "view-closeup", "choose-block"])
-def test_a_view_that_needs_the_blocks_apart_fails_by_name_on_a_merged_start(module):
+def test_a_view_that_needs_the_blocks_apart_fails_by_name_on_a_merged_start(module, strict):
     c = build(CELL, 4)
     with pytest.raises(ModuleFailure, match=f"^{module}: .*(not two apart|not see the two blocks apart)"):
         strict(c).call(module, *(() if module != "choose-block" else (Box(),)))
