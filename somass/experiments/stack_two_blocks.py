@@ -18,14 +18,29 @@ opened, the stack's offset and yaw, whether a camera saw the blocks merged.
 measured through the clock: a full frame and a 40 × 40 window, and the rate
 ``mate-blocks`` actually looked at while the hand came down (it looks less
 often while the gap is wide).
+
+Why our rates are not the thesis's 8 Hz and 12.5 Hz: the simulated grabber
+charges a grab the frame period (40 ms) times the window's share of the
+frame, at least a sixteenth (``sim/grabber.py``), and no processing time, so
+a full frame is 25 Hz and a 40 × 40 window 400 Hz of simulated time.  The
+thesis's rates were bound by processing on the Sun (§6.9); nothing here is
+fitted to them.  Beside them the experiment prints the rate bound by *our*
+processing: one over the CPU time of a look's image processing (the wood
+shapes of a full frame, ``seeing.shapes``; the gap in a 40 × 40 window,
+``seeing.gap_band``), rendering excluded (the simulator's cost, the camera's
+on the robot), the median of :data:`CPU_REPEATS` looks at the end of the trial.
+
+:func:`command` runs the trials on the trials machinery (``--workers``,
+``--db``): each trial is built from its own seed alone, so the results do not
+depend on the number of workers (``tests/active/test_experiment_workers.py``).
 """
 from __future__ import annotations
 
 import csv
 import io
 import time
-from dataclasses import dataclass, field
-from typing import Any, Callable, Iterable
+from dataclasses import asdict, dataclass, field
+from typing import Any, Callable, Iterable, Mapping
 
 import numpy as np
 
@@ -43,6 +58,8 @@ RISE = 120.0
 VIEW_GAP = {"tilt": "view-gap", "edges": "view-gap-edges"}
 #: pixels: the small window of the feedback-rate measurement (§6.9)
 WINDOW = 40
+#: looks timed for the processing-bound rate (the median is kept: the machine is shared)
+CPU_REPEATS = 7
 
 
 @dataclass(frozen=True)
@@ -77,6 +94,26 @@ class ActiveTrial:
     sim_s: float = 0.0
     wall_s: float = 0.0
     cpu_s: float = 0.0
+    cpu_full_ms: float | None = None     #: CPU of one full-frame look's processing (rendering excluded)
+    cpu_window_ms: float | None = None   #: the same for a 40 × 40 window's
+
+
+def trial_to_json(t: ActiveTrial) -> dict[str, Any]:
+    """A trial as JSON data (what a worker sends back and the results database keeps)."""
+    d = asdict(t)
+    d["goals"] = [list(g) for g in t.goals]
+    d["occluded"] = list(t.occluded)
+    d["head_moves"] = dict(t.head_moves)
+    return d
+
+
+def trial_from_json(d: Mapping[str, Any]) -> ActiveTrial:
+    """The inverse of :func:`trial_to_json`."""
+    kw = dict(d)
+    kw["goals"] = tuple((str(g), int(m)) for g, m in kw.get("goals", ()))
+    kw["occluded"] = tuple(kw.get("occluded", ()))
+    kw["head_moves"] = dict(kw.get("head_moves", {}))
+    return ActiveTrial(**kw)
 
 
 @dataclass
@@ -110,9 +147,20 @@ class ActiveReport:
                 "occluded_starts": len(occ), "occluded_resolved": sum(1 for t in occ if t.resolved),
                 "hz_full": mean(t.hz_full for t in self.trials), "hz_window": mean(t.hz_window for t in self.trials),
                 "hz_mating": mean(t.hz_mating for t in self.trials),
+                "hz_full_processing": _hz(median(t.cpu_full_ms for t in self.trials)),
+                "hz_window_processing": _hz(median(t.cpu_window_ms for t in self.trials)),
                 "mean_sim_s": mean(t.sim_s for t in self.trials), "mean_wall_s": mean(t.wall_s for t in self.trials),
                 "mean_cpu_s": mean(t.cpu_s for t in self.trials),
                 "view_gap": self.view_gap, "seed": self.seed}
+
+
+def median(xs: Iterable[float | None]) -> float | None:
+    v = [x for x in xs if x is not None]
+    return float(np.median(v)) if v else None
+
+
+def _hz(ms: float | None) -> float | None:
+    return round(1000.0 / ms, 1) if ms else None
 
 
 def rates(devices: Cell, camera: str = "right") -> tuple[float, float]:
@@ -125,6 +173,33 @@ def rates(devices: Cell, camera: str = "right") -> tuple[float, float]:
         dt = clock.now - t0
         out.append(1.0 / dt if dt > 0 else float("inf"))
     return out[0], out[1]
+
+
+def processing_ms(devices: Cell, camera: str = "right", repeats: int = CPU_REPEATS) -> tuple[float, float]:
+    """CPU ms of one look's image processing, rendering excluded: (a full frame's wood shapes, the gap in a
+    40 × 40 window on the middle of the frame's lowest shape), each the median of *repeats* (§6.9's rates were
+    processing-bound: this is what bounds ours)."""
+    from somass.modules.active.seeing import gap_band, shapes
+
+    cam = devices.cameras[camera]
+    full = cam.grab(colour=True)
+    found = shapes(full)
+    H, W = full.shape[:2]
+    x, y = (W // 2, H // 2)
+    if found:
+        low = max(found, key=lambda s: s.bbox[1] + s.bbox[3])
+        x, y = low.bbox[0] + low.bbox[2] // 2, low.bbox[1] + low.bbox[3] // 2
+    x0, y0 = int(min(max(x - WINDOW // 2, 0), W - WINDOW)), int(min(max(y - WINDOW // 2, 0), H - WINDOW))
+    win = cam.grab(window=(x0, y0, WINDOW, WINDOW), colour=True)
+
+    def cpu(f) -> float:
+        times = []
+        for _ in range(repeats):
+            c0 = time.process_time()
+            f()
+            times.append(1000.0 * (time.process_time() - c0))
+        return float(np.median(times))
+    return cpu(lambda: shapes(full)), cpu(lambda: gap_band(win))
 
 
 def run_one(i: int, setup: ActiveSetup, view_gap: str = "tilt") -> ActiveTrial:
@@ -170,9 +245,11 @@ def run_one(i: int, setup: ActiveSetup, view_gap: str = "tilt") -> ActiveTrial:
     s = setup.score()
     placed = rel and failure is None
     hz_full, hz_window = rates(setup.devices)
+    cpu_full, cpu_window = processing_ms(setup.devices)
     return ActiveTrial(i, bool(placed and s.verified), failure, failed,
                        s.offset if placed else None, s.yaw if placed else None, gap, stop_gap, tuple(goals), pick_moves,
-                       tuple(occluded), resolved, head, hz_full, hz_window, hz_mating, sim_s, wall, cpu)
+                       tuple(occluded), resolved, head, hz_full, hz_window, hz_mating, sim_s, wall, cpu,
+                       cpu_full, cpu_window)
 
 
 def run(n: int, make: Callable[[int], ActiveSetup], seed: int = 0, view_gap: str = "tilt",
@@ -183,6 +260,71 @@ def run(n: int, make: Callable[[int], ActiveSetup], seed: int = 0, view_gap: str
     return rep
 
 
+def seed_trial(make: Callable[[int], ActiveSetup], view_gap: str, index: int) -> dict[str, Any]:
+    """Trial *index* as JSON data: what a pool worker computes (``make`` builds trial *index* from its seed)."""
+    return trial_to_json(run_one(index, make(index), view_gap))
+
+
+class CommandError(Exception):
+    """A failure of the experiment as a whole (not of a stack); *code* is the exit status."""
+
+    def __init__(self, message: str, code: int):
+        super().__init__(message)
+        self.code = code
+
+
+def command(n: int, seed: int, cell_path: str, view_gap: str, trial: Callable[[dict, int], dict],
+            workers: int, db: str | None, echo: Callable[[str], None]) -> ActiveReport:
+    """``somass experiment stack-two-blocks``: *n* stacks on the trials machinery (as ``vision-assembly``).
+
+    *trial* is ``somass.cli.active_trial`` (``trial(spec, index)`` -> :func:`trial_to_json` of trial *index*;
+    module-level, so a pool worker gets it by reference); *workers* processes run the trials
+    (``somass.trials.engine``).  With *db*, each stack is stored as it finishes and a second run with the same
+    seed, view-gap and cell resumes, running only the stacks not stored.  Trial *i* depends on ``seed + i``
+    alone, so the report is the same with any number of workers (but the wall and CPU times).
+    """
+    import os
+    from pathlib import Path
+
+    from somass.trials import engine
+    from somass.trials.db import DatabaseError, ResultsDB
+    from somass.trials.spec import content_hash, project_version
+
+    if view_gap not in VIEW_GAP:
+        raise CommandError(f"error: --view-gap must be one of {', '.join(VIEW_GAP)}, not {view_gap!r}", 2)
+    spec = {"cell": cell_path, "seed": seed, "view_gap": view_gap}
+    trials: dict[int, ActiveTrial] = {}
+    store, key = None, ""
+    try:
+        if db is not None:
+            try:
+                store = ResultsDB(db)
+            except DatabaseError as exc:
+                raise CommandError(str(exc), 2) from None
+            params = {"seed": seed, "view_gap": view_gap, "cell_hash": content_hash(Path(cell_path))}
+            key = store.add_experiment("stack-two-blocks", params, project_version())
+            trials.update({i: trial_from_json(d) for i, d in store.experiment_trials(key).items() if i < n})
+        todo = [i for i in range(n) if i not in trials]
+        if store is not None and db is not None:
+            echo(f"stack-two-blocks: {len(trials)} of {n} stacks stored, {len(todo)} to run; db: {os.path.abspath(db)}")
+
+        def on_result(index: int, data: dict) -> None:
+            t = trial_from_json(data)
+            if store is not None:
+                store.add_experiment_trial(key, index, t.verified, data)
+            trials[index] = t
+            echo(f"seed {seed + index}: " + ("verified" if t.verified else (t.failure or "not verified")))
+
+        try:
+            engine.run(spec, todo, trial, on_result, workers=workers)
+        except (engine.TrialCrash, engine.EngineError) as exc:
+            raise CommandError(f"error: {exc}", 1) from None
+    finally:
+        if store is not None:
+            store.close()
+    return ActiveReport([trials[i] for i in range(n)], seed, view_gap)
+
+
 def rows(rep: ActiveReport) -> list[dict[str, Any]]:
     def r(v, k=3):
         return round(float(v), k) if v is not None else None
@@ -191,7 +333,8 @@ def rows(rep: ActiveReport) -> list[dict[str, Any]]:
              "gap_mm": r(t.gap), "stop_gap_mm": r(t.stop_gap), "goals": [list(g) for g in t.goals], "pick_moves": t.pick_moves,
              "occluded": list(t.occluded), "resolved": t.resolved, "head_moves": t.head_moves,
              "hz_mating": r(t.hz_mating, 1), "sim_s": r(t.sim_s, 1), "wall_s": r(t.wall_s, 1),
-             "cpu_s": r(t.cpu_s, 1)} for t in rep.trials]
+             "cpu_s": r(t.cpu_s, 1), "cpu_full_ms": r(t.cpu_full_ms), "cpu_window_ms": r(t.cpu_window_ms)}
+            for t in rep.trials]
 
 
 def csv_text(rep: ActiveReport) -> str:
@@ -227,12 +370,18 @@ def table(rep: ActiveReport) -> str:
              f"{'feedback, full 512x512 frame':34}{f(s['hz_full'], ' Hz', 1):>18}  {'8 Hz (200x318)':>16}",
              f"{'feedback, 40x40 window':34}{f(s['hz_window'], ' Hz', 1):>18}  {'12.5 Hz':>16}",
              f"{'  mate-blocks looked at':34}{f(s['hz_mating'], ' Hz', 1):>18}  {'':>16}",
+             f"{'  bound by our processing, full':34}{f(s['hz_full_processing'], ' Hz', 0):>18}  {'':>16}",
+             f"{'  bound by our processing, 40x40':34}{f(s['hz_window_processing'], ' Hz', 0):>18}  {'':>16}",
              f"{'time per stack: sim, wall, cpu':34}{f(s['mean_sim_s'], ' s', 0):>6} "
              f"{f(s['mean_wall_s'], ' s', 1):>6} {f(s['mean_cpu_s'], ' s', 1):>5}",
              ""]
     for t in rep.trials:
         if t.failure:
             lines.append(f"seed {rep.seed + t.index}: {t.failure}")
-    lines.append("The rates are simulated time per grab (the frame grabber's period and a window's share of it), "
-                 "not computing time.")
+    lines.append("The feedback rates are simulated time per grab: the grabber charges the 40 ms frame period times "
+                 "the window's share of the frame (at least 1/16) and no processing time, so 25 Hz and 400 Hz; the "
+                 "thesis's 8 Hz and 12.5 Hz were bound by its processing (§6.9), and nothing is fitted to them.")
+    lines.append("'Bound by our processing' is 1 / the CPU time of one look's image processing on this machine "
+                 "(the wood shapes of a full frame; the gap in a 40x40 window), rendering excluded, the median over "
+                 "the trials: not simulated time, and it varies with the machine's load.")
     return "\n".join(lines)
