@@ -874,7 +874,12 @@ def _active_trials(cell: str, seed: int):
               help="The side view for mating: the thesis's (tilt) or §7.5's (the gap edges parallel).")
 @click.option("--json", "as_json", is_flag=True, help="Print the stacks as JSON; the last line is the summary.")
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
-def stack_two_blocks_cmd(n: int, seed: int, cell: str, view_gap: str, as_json: bool, output: str | None) -> None:
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Run the stacks in this many worker processes (as somass trials; default: one after another).")
+@click.option("--db", "db", type=click.Path(dir_okay=False), default=None,
+              help="Store each stack in this results database (as somass trials); a second run resumes.")
+def stack_two_blocks_cmd(n: int, seed: int, cell: str, view_gap: str, as_json: bool, output: str | None,
+                         workers: int | None = None, db: str | None = None) -> None:
     """The stacking test of chapter 6 (thesis §6.9): stacking error and gap before release from the truth,
     moves per goal, occluded starts resolved, the feedback rates, beside the thesis's figures."""
     from somass.atomic import OutputError, check_parent
@@ -885,15 +890,21 @@ def stack_two_blocks_cmd(n: int, seed: int, cell: str, view_gap: str, as_json: b
             check_parent(output)
         except OutputError as exc:
             _fail_output(exc)
-    make = _active_trials(str(_data_path("cell", cell)), seed)
-
-    def progress(items):
-        with click.progressbar(items, label="stacks of two", file=sys.stderr) as bar:
-            yield from bar
-
-    report = st.run(n, make, seed=seed, view_gap=view_gap, progress=progress)
+    try:
+        report = st.command(n, seed, str(_data_path("cell", cell)), view_gap, active_trial, workers or 1, db,
+                            lambda msg: click.echo(msg, err=True))
+    except st.CommandError as exc:
+        click.echo(str(exc), err=True)
+        raise SystemExit(exc.code)
     _emit_experiment(st, report, output, as_json)
     raise SystemExit(EXIT_OK if report.summary()["verified"] == n else EXIT_FAILED)
+
+
+def active_trial(spec: dict, index: int) -> dict:
+    """Stack *index* of chapter 6's stacking test as JSON data (module-level: a pool worker gets it by reference)."""
+    from somass.experiments import stack_two_blocks as st
+
+    return st.seed_trial(_active_trials(spec["cell"], spec["seed"]), spec["view_gap"], index)
 
 
 @experiment_group.command("vision-assembly")
