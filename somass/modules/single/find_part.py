@@ -53,6 +53,11 @@ MAX_EDGE = 2.6          #: cubes: the longest top edge taken (the ell's three cu
 #: degrees: the largest angle between the edge and the fingertip line in the image; so wide because
 #: hand-approach chooses again through T (the ±40° extension, figure 4-15; commit b18bd1f).
 MAX_TILT = 80.0
+#: mm: reach's assumption, the part lies within ±30 mm of p in x and y (§4.7, §4.8) ...
+DISTURBANCE = 30.0
+#: ... and the camera is at least this far from the work (§4.7's 50-150 cm); together with the cube they
+#: bound how far below ``expect`` (nearer the camera) the part's top corner can lie in the picture.
+NEAREST_CAMERA = 500.0
 
 
 @behaviour(
@@ -98,18 +103,25 @@ def find_part(ctx) -> PartView:
                                              f"({hi - lo:.0f} grey levels)")
         w = int(min(WORM_MAX, max(WORM_MIN, round(cube * s / WORM_PER_CUBE))))   # the corner filter's worm (§8.5)
         scene = analyse(g, window=win, min_area=(MIN_SIDE * cube * s) ** 2, w=w, a=WORM_ARC * w)
-        best, best_i, cut = _nearest_top(scene.objects, y0, expect)
+        lowest = expect[1] + _lowest_top(cube, s)
+        best, best_i, cut, far = _nearest_top(scene.objects, y0, expect, lowest)
         if best is None and cut and y0 > 0:
             # every object was cut by the window's top: a long part lying away from the camera (the ell or
             # the zed seen end-on from a steep view, default seeds 2 and 17) reaches up past the fingertips
             # in the picture.  Look higher, once: its outline then ends at the picture's top or at the hand.
+            # So also when the only whole outlines lie lower than the part can (another part, nearer the
+            # camera) and the part's own, by the fingertips, just touched the window's top (default seeds 2
+            # and 300's ell, from 50° down).
             win = _search_window(expect, mid, s, (W, Hh), ABOVE_TIPS + RAISE)
             if win is not None:
                 y0 = win[1]
                 scene = analyse(g, window=win, min_area=(MIN_SIDE * cube * s) ** 2, w=w, a=WORM_ARC * w)
-                best, best_i, cut = _nearest_top(scene.objects, y0, expect)
+                best, best_i, cut, far = _nearest_top(scene.objects, y0, expect, lowest)
         if best is None:
             why = "no object below the hand" + (" (every object was cut by the window's top)" if cut else "")
+            if far is not None:
+                why = (f"the nearest whole object's top lies {(far - expect[1]) / s:.0f} mm nearer the camera "
+                       f"than the part can (at most {(lowest - expect[1]) / s:.0f} mm)")
             continue
         u = tips.vector
         def tilt(e: ImageEdge) -> float:
@@ -152,14 +164,31 @@ def _search_window(expect: np.ndarray, mid: np.ndarray, s: float, frame: tuple[i
     return (x0, y0, x1 - x0, y1 - y0)
 
 
-def _nearest_top(objects, y0: int, expect: np.ndarray):
-    """(outline, index of its top corner, whether an outline was cut) of the object whose top corner is
-    nearest *expect*; (None, 0, cut) if none.
+def _lowest_top(cube: float, s: float) -> float:
+    """Pixels: how far below ``expect`` the part's top corner can lie in the picture, at most.
+
+    The grasped cube is the part's top one and the disturbance turns the part about it, so its top face's
+    centre lies within ``DISTURBANCE``·√2 of p and its corners another half diagonal out; the outline's top
+    corner is no lower in the picture than the highest of them.  A horizontal offset of L mm moves a point
+    at most L·s' pixels, s' the scale at the part: that is nearer the camera than the fingertips by at most
+    the hand's height above the top (2H) and the offset, so s' ≤ s·NEAREST/(NEAREST − depth).
+    """
+    reach = DISTURBANCE * math.sqrt(2.0) + cube / math.sqrt(2.0)
+    depth = math.hypot(2 * H, reach)
+    return reach * s * NEAREST_CAMERA / (NEAREST_CAMERA - depth)
+
+
+def _nearest_top(objects, y0: int, expect: np.ndarray, lowest: float = math.inf):
+    """(outline, index of its top corner, whether an outline was cut, the top's y of the nearest object
+    passed over as lower than *lowest*, or None) of the object whose top corner is nearest *expect*;
+    (None, 0, cut, far) if none.
 
     Outlines with too few corners, or cut by the window's top edge (another part behind, or the hand),
-    are passed over.
+    or whose top lies lower in the picture than *lowest* (another part nearer the camera: the part
+    cannot lie there), are passed over.
     """
     best, best_d, best_i, cut = None, math.inf, 0, False
+    far, far_d = None, math.inf
     for o in objects:
         if len(o.corners) < MIN_CORNERS:
             continue
@@ -170,6 +199,10 @@ def _nearest_top(objects, y0: int, expect: np.ndarray):
         i = int(np.argmin(o.corners[:, 1]))
         top = o.corners[i].astype(float)
         dist = float(np.hypot(*(top - expect)))
+        if top[1] > lowest:
+            if dist < far_d:
+                far, far_d = float(top[1]), dist
+            continue
         if dist < best_d:
             best, best_d, best_i = o, dist, i
-    return best, best_i, cut
+    return best, best_i, cut, far
