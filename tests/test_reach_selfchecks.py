@@ -217,3 +217,65 @@ def test_find_part_passes_over_a_top_corner_whose_edges_are_no_good(monkeypatch)
     corners = lens.project([(p.x + c * dx - s * dy, p.y + s * dx + c * dy, p.top)
                             for dx, dy in ((h, -h), (h, h), (-h, h), (-h, -h))])
     assert min(float(np.linalg.norm(corners[k] - np.asarray(view.corner))) for k in range(4)) < 5.0
+
+
+def _reach_to_find_part(seed: int, part: str):
+    """The default cell as the seed has it (every part on the table), reach's first two modules done."""
+    from sim.cell import build
+    from somass.data import default_cell as cell
+
+    sc = build(cell(), seed)
+    ctx = Context(sc.devices)
+    ctx.call("meeting")
+    sc.devices.hand.speed = SPEED
+    ctx.call("head-follow-hand-to", sc.devices.locations[f"{part}.get"])
+    return sc, ctx
+
+
+def _top_corners(sc, part: str) -> np.ndarray:
+    """The image of every cube's top-face corners of *part* (scoring only)."""
+    p = sc.world.parts[part]
+    lens = sc.devices.camera_named().lens
+    pts = [(x, y, z + p.cube / 2) for k, (_, _, z) in enumerate(p.cube_centres())
+           for x, y in p.footprint(k)]
+    return np.asarray(lens.project(pts))
+
+
+@pytest.mark.parametrize("seed", [2, 300])
+def test_find_part_passes_over_an_object_lower_than_the_part_can_lie(seed):
+    """Default seeds 2 and 300, b2 (the ell) reached first: its outline just touched the window's top by the
+    fingertips, and find-part took another part ~130 px below them (hand-move-above then failed 'more than
+    120 mm away').  An object lower in the picture than ±30 mm allows is passed over, the window looks
+    higher, and the corner returned lies on an edge of b2's top faces (where the hand does not hide it)."""
+    sc, ctx = _reach_to_find_part(seed, "b2")
+    view = ctx.call("find-part")
+    q = np.asarray(view.corner, float)
+    faces = _top_corners(sc, "b2").reshape(-1, 4, 2)
+    def off(a, b):
+        t = float(np.clip((q - a) @ (b - a) / float((b - a) @ (b - a)), 0.0, 1.0))
+        return float(np.linalg.norm(q - (a + t * (b - a))))
+    d = min(off(f[k], f[(k + 1) % 4]) for f in faces for k in range(4))
+    assert d < 3.0, (view.corner, d)
+
+
+def test_find_part_with_only_an_object_too_low_fails_by_name(monkeypatch):
+    """Not allowed to look higher, find-part has only the part nearer the camera than b2 can lie: it says so."""
+    from somass.modules.single import find_part as FP
+
+    monkeypatch.setattr(FP, "RAISE", 0)
+    sc, ctx = _reach_to_find_part(300, "b2")
+    with pytest.raises(ModuleFailure) as exc:
+        ctx.call("find-part")
+    assert exc.value.module == "find-part" and "nearer the camera than the part can" in str(exc.value)
+
+
+def test_the_lowest_top_bound_is_the_disturbance_not_a_fit():
+    """The bound in mm at the hand: (30·√2 + c/√2) for the offset, times the perspective factor from a
+    camera 50 cm away (about 80 mm for a 30 mm cube); it scales with the image, s px/mm."""
+    from somass.modules.single import find_part as FP
+
+    reach = 30.0 * math.sqrt(2.0) + 30.0 / math.sqrt(2.0)
+    factor = 500.0 / (500.0 - math.hypot(80.0, reach))
+    assert FP._lowest_top(30.0, 1.0) == pytest.approx(reach * factor)
+    assert FP._lowest_top(30.0, 2.0) == pytest.approx(2 * FP._lowest_top(30.0, 1.0))
+    assert 75.0 < FP._lowest_top(30.0, 1.0) < 85.0
