@@ -7,17 +7,16 @@ Each view of the head needs its own J (§6.3: "the hand performs
 self-calibration for this view"), so the mating modules call it after every
 change of view.  The moves and the checks are chapter 5's
 (:mod:`somass.modules.stereo.calibrate`): each move shifts the image at least
-``MIN_SHIFT`` pixels, and the three image motions must be independent.
+``three_moves.MIN_SHIFT`` pixels, and the three image motions must be independent.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from somass.modules.active.design import FAMILY
 from somass.modules.active.state import BlockServo
-from somass.modules.stereo.calibrate import MAX_DOUBLINGS, MIN_SHIFT, estimate
+from somass.modules.stereo.calibrate import estimate
 from somass.modules.stereo.devices import motor_arm
-from somass.registry import ModuleFailure, behaviour, param
+from somass.modules.stereo.three_moves import measure
+from somass.registry import behaviour, param
 
 #: The calibration moves (m1, m2 in degrees, m3 in mm), larger than chapter 5's (2°, 2°, 12 mm): J's vertical
 #: column is carried over the whole height between the blocks (some 10 cm), and the RTX's half millimetre of
@@ -43,29 +42,21 @@ STEPS = (3.0, 3.0, 30.0)
 def calibrate_with_block(ctx, servo: BlockServo | None) -> BlockServo:
     motor_arm(ctx, "calibrate-with-block")
     servo = ctx.call("track-blocks", servo, None)
-    moves, vectors = [], []
-    for axis, step in enumerate(STEPS):
-        for _ in range(MAX_DOUBLINGS + 1):
-            dm = np.zeros(3)
-            dm[axis] = step
-            before = servo.image()
-            ctx.call("hand-move-motors", *dm)
-            if axis < 2:
-                ctx.call("hand-rotate", -float(step))     # keep the block's yaw (the wrist turns with the arm)
-            guess = servo.cal.full @ dm if servo.cal is not None else None
-            servo = ctx.call("track-blocks", servo, guess)
-            dp = servo.image() - before
-            if float(np.linalg.norm(dp[:3])) >= MIN_SHIFT:
-                break
-            step *= 2.0
-        else:
-            raise ModuleFailure("calibrate-with-block", f"moving motor m{axis + 1} by {step / 2:g} showed only "
-                                                        f"{np.linalg.norm(dp[:3]):.1f} px in the images")
-        moves.append(dm)
-        vectors.append(dp)
-    try:
-        servo.cal = estimate(np.array(moves), np.array(vectors))
-    except ModuleFailure as exc:
-        raise ModuleFailure("calibrate-with-block", exc.reason) from None
+    cal = servo.cal
+    tracked = [servo]
+
+    def move(dm):
+        ctx.call("hand-move-motors", *dm)
+        if dm[2] == 0.0:
+            ctx.call("hand-rotate", -float(dm[0] + dm[1]))     # keep the block's yaw (the wrist turns with the arm)
+
+    def look(dm):
+        guess = cal.full @ dm if cal is not None else None
+        tracked.append(ctx.call("track-blocks", tracked[-1], guess))
+        return tracked[-1].image()
+
+    m = measure("calibrate-with-block", servo.image(), STEPS, move, look)
+    servo = tracked[-1]
+    servo.cal = estimate(m.moves, m.vectors, "calibrate-with-block")
     servo.log.append(f"calibrate-with-block: condition {servo.cal.condition:.1f}")
     return servo

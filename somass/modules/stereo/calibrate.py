@@ -7,8 +7,8 @@ image changes as the columns of ΔP, J = ΔP ΔM⁻¹ (the printed matrix 5.6 is
 damaged; this is the form consistent with p = (x_L, x_R, y_L), J_ij =
 Δp_i/Δm_j for axis moves).  The moves need not be along the axes.
 
-Each move must shift the image by at least :data:`MIN_SHIFT` pixels (else it
-is doubled and made again) and the three image motions must be independent:
+Each move must shift the image by at least ``three_moves.MIN_SHIFT`` pixels (else
+it is doubled and made again; the loop is :func:`~somass.modules.stereo.three_moves.measure`) and the three image motions must be independent:
 scaled to unit length, their matrix's condition number is at most
 :data:`MAX_CONDITION`, or ``calibrate`` fails by name.  The change of y_R is
 kept too (a 4×3 ``full`` map): ``hand-rotate-to-parallel-fixed`` works in
@@ -22,14 +22,13 @@ import numpy as np
 
 from somass.modules.stereo.design import FAMILY
 from somass.modules.stereo.devices import motor_arm
+from somass.modules.stereo.three_moves import measure
 from somass.modules.stereo.views import Calibration, StereoHand
 from somass.registry import ModuleFailure, behaviour, param
 
 #: The first calibration moves (m1, m2 in degrees, m3 in mm): a shoulder or elbow degree moves the hand
 #: 4-9 mm at the RTX's reach in the working area, 5-12 px at 70 cm; small enough to stay linear.
 STEPS = (2.0, 2.0, 12.0)
-MIN_SHIFT = 10.0       #: pixels each calibration move must shift the hand's image by (§5.2's "small motions")
-MAX_DOUBLINGS = 2      #: a move too small to see is doubled at most this many times
 #: The largest condition number of the three unit image motions: beyond it two of the moves look alike in
 #: both cameras (a camera nearly along a motion) and J⁻¹ would amplify a pixel of noise into centimetres.
 MAX_CONDITION = 25.0
@@ -62,12 +61,15 @@ def condition(vectors) -> float:
     return float(np.linalg.cond((v / n[:, None]).T))
 
 
-def estimate(moves, vectors) -> Calibration:
-    """The calibration from three moves and the (x_L, x_R, y_L, y_R) changes they made; fails if ill-conditioned."""
+def estimate(moves, vectors, name: str = "calibrate") -> Calibration:
+    """The calibration from three moves and the (x_L, x_R, y_L, y_R) changes they made; fails if ill-conditioned.
+
+    *name* is the module that fails.
+    """
     c = condition(vectors)
     if not np.isfinite(c) or c > MAX_CONDITION:
-        raise ModuleFailure("calibrate", f"J is ill-conditioned (condition {c:.1f} > {MAX_CONDITION:g}): "
-                                         "two of the moves look alike in both cameras")
+        raise ModuleFailure(name, f"J is ill-conditioned (condition {c:.1f} > {MAX_CONDITION:g}): "
+                               "two of the moves look alike in both cameras")
     full = jacobian(moves, vectors)
     return Calibration(full[:3], full, np.asarray(moves, float), np.asarray(vectors, float), c)
 
@@ -104,21 +106,12 @@ def updated(cal: Calibration, move, seen) -> Calibration:
 )
 def calibrate(ctx, hand: StereoHand):
     motor_arm(ctx, "calibrate")
-    moves, vectors = [], []
-    for axis, step in enumerate(STEPS):
-        for _ in range(MAX_DOUBLINGS + 1):
-            dm = np.zeros(3)
-            dm[axis] = step
-            ctx.call("hand-move-motors", *dm)
-            after = ctx.call("locate-hand-stereo", hand, None)
-            dp = after.image - hand.image
-            hand = after
-            if float(np.linalg.norm(dp[:3])) >= MIN_SHIFT:
-                break
-            step *= 2.0
-        else:
-            raise ModuleFailure("calibrate", f"moving motor m{axis + 1} by {step / 2:g} showed only "
-                                             f"{np.linalg.norm(dp[:3]):.1f} px in the images")
-        moves.append(dm)
-        vectors.append(dp)
-    return estimate(np.array(moves), np.array(vectors)), hand
+    seen = [hand]
+
+    def look(dm):
+        seen.append(ctx.call("locate-hand-stereo", seen[-1], None))
+        return seen[-1].image
+
+    m = measure("calibrate", hand.image, STEPS, lambda dm: ctx.call("hand-move-motors", *dm), look)
+    return estimate(m.moves, m.vectors), seen[-1]
+

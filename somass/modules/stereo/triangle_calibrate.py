@@ -10,13 +10,12 @@ of the hand" (§7.1: a longer name marks a variant).
 """
 from __future__ import annotations
 
-import numpy as np
-
-from somass.modules.stereo.calibrate import MAX_DOUBLINGS, MIN_SHIFT, STEPS, estimate
+from somass.modules.stereo.calibrate import STEPS, estimate
 from somass.modules.stereo.design import FAMILY
 from somass.modules.stereo.devices import motor_arm
+from somass.modules.stereo.three_moves import measure
 from somass.modules.stereo.triangle_views import TrianglePair
-from somass.registry import ModuleFailure, behaviour, param
+from somass.registry import behaviour, param
 
 
 @behaviour(
@@ -36,27 +35,11 @@ from somass.registry import ModuleFailure, behaviour, param
 )
 def calibrate_with_triangle(ctx, tips: TrianglePair):
     motor_arm(ctx, "calibrate-with-triangle")
-    moves, vectors = [], []
-    made = 0
-    for axis, step in enumerate(STEPS):
-        for _ in range(MAX_DOUBLINGS + 1):
-            dm = np.zeros(3)
-            dm[axis] = step
-            ctx.call("hand-move-motors", *dm)
-            made += 1
-            after = ctx.call("find-triangles-stereo")
-            dp = after.image - tips.image
-            tips = after
-            if float(np.linalg.norm(dp[:3])) >= MIN_SHIFT:
-                break
-            step *= 2.0
-        else:
-            raise ModuleFailure("calibrate-with-triangle", f"moving motor m{axis + 1} by {step / 2:g} showed only "
-                                                           f"{np.linalg.norm(dp[:3]):.1f} px in the images")
-        moves.append(dm)
-        vectors.append(dp)
-    try:
-        cal = estimate(np.array(moves), np.array(vectors))
-    except ModuleFailure as exc:
-        raise ModuleFailure("calibrate-with-triangle", exc.reason) from None
-    return cal, tips, made
+    seen = [tips]
+
+    def look(dm):
+        seen.append(ctx.call("find-triangles-stereo"))
+        return seen[-1].image
+
+    m = measure("calibrate-with-triangle", tips.image, STEPS, lambda dm: ctx.call("hand-move-motors", *dm), look)
+    return estimate(m.moves, m.vectors, "calibrate-with-triangle"), seen[-1], m.made
