@@ -49,6 +49,21 @@ def refine(gain: float, turn: np.ndarray, shift: np.ndarray) -> float:
     return gain if not np.isfinite(g) else float(min(max(g, lo), hi))
 
 
+#: The parts of the spec that are the loop's, shared by ``head-centre`` and ``head-centre-on`` (one loop, two targets)
+LOOP_SPEC: dict = dict(
+    uses=("head-rotate",),
+    failures=("no object in view of either camera", "lost the target after turning",
+              "the target did not settle in the middle of the view"),
+    breaks=("J-valid",),
+    knows=("gain: a first guess of the pixels per degree of turn (10), refined by each turn",
+           "threshold: centred within 1.2 % of the width; at most 10 turns of at most 15°"),
+    senses=("stereo-cameras",),
+    coupling=("closed-loop", "look and move, a stereo look per turn", "the target is centred"),
+    family=FAMILY, level="ground",
+    returns="Centred: the turns made, the offsets found first and left (px), the gain (px/°)",
+)
+
+
 def centre(ctx, name: str = "head-centre", focus: Focus | None = None) -> Centred:
     """The loop of head-centre on *focus* (None: the aggregate); *name* is the module that fails."""
     seen = look(ctx, focus=focus)
@@ -82,16 +97,8 @@ def centre(ctx, name: str = "head-centre", focus: Focus | None = None) -> Centre
     params=(),
     assumptions=("the target is in view of at least one camera", "the head is still",
                  "nothing but the target is wooden"),
-    uses=("head-rotate",),
-    failures=("no object in view of either camera", "lost the target after turning",
-              "the target did not settle in the middle of the view"),
-    breaks=("J-valid",),
-    knows=("gain: a first guess of the pixels per degree of turn (10), refined by each turn",
-           "threshold: centred within 1.2 % of the width; at most 10 turns of at most 15°"),
-    senses=("stereo-cameras",),
-    coupling=("closed-loop", "look and move, a stereo look per turn", "the target is centred"),
-    section="§6.4, §6.8, §7.5, appendix A", family=FAMILY, level="ground",
-    returns="Centred: the turns made, the offsets found first and left (px), the gain (px/°)",
+    **LOOP_SPEC,
+    section="§6.4, §6.8, §7.5, appendix A",
 )
 def head_centre(ctx) -> Centred:
     return centre(ctx)
