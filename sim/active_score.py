@@ -20,7 +20,11 @@ they live here and no module sees them:
 
 The composition root (``somass/cli.py``) builds a trial with :func:`trial`
 and hands the experiment (``somass.experiments.stack_two_blocks``) only the
-devices and these callbacks.
+devices and these callbacks.  ``somass run`` on the active cell gets the two
+gaps through :func:`run_measures` (``sim/session.py``), for the user's
+summary, its ``--json`` and ``--report``: the run is "scored from the truth:
+the top block's offset and yaw over the bottom one, and the gap just before
+release" (issue 14).
 """
 from __future__ import annotations
 
@@ -132,6 +136,23 @@ class ActiveTrial:
 
     def sim_time(self) -> float:
         return float(self.cell.world.now)
+
+
+def run_measures(sc: SimCell) -> Callable[[], dict[str, float | None]] | None:
+    """On a cell with both blocks and the moving stereo head (chapter 6's), record every release and visual stop
+    of a held block and return the reader of the gaps (mm, None if there was none): the last release's, and the
+    last stop's before it (None when mate-blocks did not stop the hand by sight: the block below stopped the
+    force-limited descent first); on any other cell install nothing and return None."""
+    if not all(n in sc.world.parts for n in BLOCKS) or "adept" not in sc.devices.heads:
+        return None
+    releases, stops = record_releases(sc), record_stops(sc)
+
+    def gaps() -> dict[str, float | None]:
+        rel, st = releases(), stops()
+        # + 0.0: a gap of -0.0004 mm is printed 0.00, not -0.00
+        return {"gap_before_release_mm": round(rel[-1].gap, 3) + 0.0 if rel else None,
+                "gap_at_visual_stop_mm": round(st[-1].gap, 3) + 0.0 if rel and st else None}
+    return gaps
 
 
 def trial(cell, seed: int) -> ActiveTrial:

@@ -1,8 +1,10 @@
 """The typed outcome of a run: what ``somass run --json`` prints, as frozen values (thesis §4.1.4).
 
 :meth:`RunReport.to_json` gives exactly the summary ``somass run --json``
-has always printed (the same keys and values); the command formats the rest
-of its output from the same fields.
+has always printed (the same keys and values), and a ``measures`` key only
+on a cell that measures more than the score (chapter 6's: the gap before
+release, §6.9); the command formats the rest of its output from the same
+fields.
 """
 from __future__ import annotations
 
@@ -67,6 +69,9 @@ class RunReport:
     parts: tuple[PartScore, ...]
     reasons: tuple[str, ...] | None
     ok: bool
+    #: truth measured during the run beyond the score, for the user (chapter 6's cell: the gaps before release,
+    #: ``gap_before_release_mm`` and ``gap_at_visual_stop_mm``, §6.9); empty elsewhere
+    measures: tuple[tuple[str, float | None], ...] = ()
 
     def to_json(self) -> dict[str, Any]:
         """The ``somass run --json`` summary (print it with ``sort_keys=True``)."""
@@ -80,4 +85,6 @@ class RunReport:
                                "ok": self.ok}
         if self.scored:
             out["reasons"] = list(self.reasons or ())
+        if self.measures:
+            out["measures"] = dict(self.measures)
         return out

@@ -2,7 +2,8 @@
 
 The judgement itself reads the truth, so it lives in the simulator; the
 composition root supplies it as the :class:`~somass.run.session.Session`'s
-``score``, ``events`` and ``pieces``.  This module only reads those answers.
+``score``, ``events``, ``pieces`` and (chapter 6's cell) ``measures``.  This
+module only reads those answers.
 """
 from __future__ import annotations
 
@@ -28,9 +29,11 @@ def report(prepared: PreparedRun, ex: Execution, session: Session) -> RunReport:
     else:
         verified = False
         ok = f is None
+    measured = getattr(session, "measures", None)
+    measures = tuple(sorted((measured() if measured is not None else {}).items()))
     return RunReport(plan=str(prepared.plan_path), seed=prepared.seed, yaw_reading=prepared.yaw_reading,
                      disturbance=prepared.disturbance, sim_time=ex.sim_time,
                      wall_time=ex.wall_time, lines_executed=ex.lines_executed,
                      failed_line=f.line if f is not None else None, error=str(f) if f is not None else None,
                      events=events, scored=sc is not None, verified=verified, parts=parts,
-                     reasons=tuple(sc["reasons"]) if sc is not None else None, ok=ok)
+                     reasons=tuple(sc["reasons"]) if sc is not None else None, ok=ok, measures=measures)
