@@ -34,6 +34,7 @@ class Recorder:
     fps: float
     frames_dir: Path | None = None
     video_path: Path | None = None
+    compose: Any = None   #: overview frame -> the frame recorded (chapter 6: the head's views beside it)
     count: int = 0
     _since: float = field(default=float("inf"))
     _writer: Any = None
@@ -48,6 +49,8 @@ class Recorder:
         import cv2
 
         frame = self.camera.grab(colour=True)
+        if self.compose is not None:
+            frame = self.compose(frame)
         if self.frames_dir is not None:
             cv2.imwrite(str(self.frames_dir / f"frame_{self.count:05d}.png"), frame)
         if self.video_path is not None:
@@ -100,6 +103,7 @@ class Session:
     cell: SimCell
     target: Target | None
     recorder: Recorder | None = None
+    gaps: Any = None   #: chapter 6's cell: the reader of the gaps before release (sim.active_score.run_measures)
 
     @property
     def devices(self):
@@ -110,6 +114,10 @@ class Session:
         if self.target is None:
             return None
         return score(self.cell.world, self.target).as_dict()
+
+    def measures(self) -> dict[str, float | None]:
+        """Truth measured during the run beyond the score (chapter 6: the gap before release), for the user."""
+        return self.gaps() if self.gaps is not None else {}
 
     def pieces(self) -> dict[str, str]:
         return {n: p.piece for n, p in self.cell.world.parts.items()}
@@ -174,6 +182,10 @@ def open_session(cell: str | None, seed: int, header: dict | None, shape_cells, 
                 raise SessionError(f"{vpath}: error: the video must be an .mp4 file")
             if not vpath.resolve().parent.is_dir():
                 raise SessionError(f"{vpath}: error: no such directory")
-        rec = Recorder(sc.overview, fps, fdir, vpath)
+        from sim.active_video import head_views
+
+        rec = Recorder(sc.overview, fps, fdir, vpath, compose=head_views(sc))
         sc.world.add_actor(rec)
-    return Session(sc, target, rec)
+    from sim.active_score import run_measures
+
+    return Session(sc, target, rec, run_measures(sc))
