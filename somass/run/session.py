@@ -28,6 +28,9 @@ class Session(Protocol):
     def pieces(self) -> dict[str, str]:
         """Each part's piece name (for the table the user reads)."""
 
+    def measures(self) -> dict[str, float | None]:
+        """Truth measured during the run beyond the score (chapter 6: the gap before release); may be absent."""
+
     def close(self) -> None:
         """Finish the recordings (frames, video)."""
 
