@@ -36,6 +36,19 @@ def part_table(rep: RunReport) -> list[str]:
     return rows
 
 
+#: how a run's truth measures are named for the user (somass.run.report.RunReport.measures)
+MEASURES = {"gap_before_release_mm": "gap before release", "gap_at_visual_stop_mm": "gap at the visual stop"}
+
+
+def measure_lines(rep: RunReport) -> list[str]:
+    """The truth measured beyond the score, one line (chapter 6: the gaps before release, §6.9)."""
+    if not rep.measures:
+        return []
+    parts = [f"{MEASURES.get(k, k)} " + (f"{v:.2f} mm" if v is not None else "none") for k, v in rep.measures]
+    # the visual stop is none when the block below stopped the descent before the gap was seen closed
+    return ["measured (truth): " + ", ".join(parts)]
+
+
 def result_lines(rep: RunReport) -> list[str]:
     """Everything printed after the last progress row."""
     out = []
@@ -51,5 +64,6 @@ def result_lines(rep: RunReport) -> list[str]:
             out.append("NOT verified: " + "; ".join(rep.reasons or ["the plan stopped"]))
     elif rep.error is None:
         out.append("done: the plan ran without error (it has no target to score against)")
+    out += measure_lines(rep)
     out.append(f"sim time {rep.sim_time:.2f} s, wall time {rep.wall_time:.2f} s")
     return out
