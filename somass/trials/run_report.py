@@ -154,6 +154,12 @@ def render(rep: dict, trace: Sequence[dict], frames: Sequence[Keyframe], command
         body.append(table(("part", "in place", "error mm", "yaw deg", "cells"), rows, cls="parts", num=(2, 3)))
     else:
         body.append("<p>No target figure: nothing to score.</p>")
+    if rep.get("measures"):   # chapter 6's cell: the gaps before release (§6.9), from the truth
+        from somass.run.text import MEASURES
+
+        body.append("<h2>Measured from the truth</h2>")
+        body.append(table(("measure", "mm"), [(MEASURES.get(k, k), "none" if v is None else f"{v:.2f}")
+                                               for k, v in sorted(rep["measures"].items())], cls="measures", num=(1,)))
     body.append("<h2>Timeline</h2>")
     if trace:
         body.append(_timeline_plot(trace))
