@@ -81,6 +81,10 @@ def test_run_picks_the_active_cell_from_the_index_and_verifies():
     r = CliRunner().invoke(cli, ["run", "stack-two-blocks", "--seed", "3"])
     assert r.exit_code == 0, r.output
     assert "verified: the assembly is the target figure (2 parts in place)" in r.output
+    # scored from the truth: the gap just before release (the press closes what the visual stop left, §6.9)
+    line = next(x for x in r.output.splitlines() if x.startswith("measured (truth): "))
+    release = line.split("gap before release ")[1].split(" mm")[0]
+    assert 0.0 <= float(release) < 1.0, line
 
 
 def test_the_experiment_prints_its_summary_as_the_last_json_line(tmp_path):
