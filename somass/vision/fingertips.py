@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from somass.vision.blobs import Blob, find_blobs
+from somass.vision.blobs import Blob, blobs_of, clip_window
 from somass.vision.histogram import Window, crop
 
 
@@ -24,6 +24,18 @@ def tip_threshold(grey: np.ndarray, window: Window | None = None) -> int:
     v = crop(grey, window)
     lo, hi = np.percentile(v, (50, 99.5))
     return int(round(0.5 * (float(lo) + float(hi))))
+
+
+def _bright_blobs(grey: np.ndarray, threshold: float, window: Window, min_area: int,
+                  max_area: int | None = None) -> list[Blob]:
+    """``find_blobs(grey > threshold, grey, window, ...)``, comparing only the window's pixels (a tracking
+    window is a few hundred pixels of a full frame)."""
+    got = clip_window(window, grey.shape)
+    if got is None:
+        return []
+    x0, y0, x1, y1 = got
+    sub = grey[y0:y1, x0:x1]
+    return blobs_of((sub > threshold).astype(np.uint8), sub, (x0, y0), min_area, max_area)
 
 
 def find_tip(grey: np.ndarray, window: Window, threshold: int | None = None, min_area: int = 4,
@@ -38,8 +50,7 @@ def find_tip(grey: np.ndarray, window: Window, threshold: int | None = None, min
         min_level: a fingertip's mean grey level must reach this (white paint, even on its shaded side).
     """
     t = tip_threshold(grey, window) if threshold is None else threshold
-    blobs = [b for b in find_blobs(grey > t, grey, window=window, min_area=min_area, max_area=max_area)
-             if b.mean >= min_level]
+    blobs = [b for b in _bright_blobs(grey, t, window, min_area, max_area) if b.mean >= min_level]
     if not blobs:
         return None
     top = max(b.mean for b in blobs)
@@ -75,7 +86,7 @@ def track_tip(grey: np.ndarray, previous: Blob, threshold: int, size: tuple[int,
     None — track lost — when nothing is similar enough.
     """
     win = window_around(previous.centroid, size, (grey.shape[1], grey.shape[0]))
-    blobs = find_blobs(grey > threshold, grey, window=win, min_area=min_area)
+    blobs = _bright_blobs(grey, threshold, win, min_area)
     best, score = None, min_similarity
     half = 0.5 * float(np.hypot(*size))
     for b in blobs:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from somass.vision.blobs import Blob, find_blobs
+from somass.vision.blobs import Blob, blobs_of, clip_window
 from somass.vision.histogram import Window
 
 _CH = {"b": 0, "g": 1, "r": 2}
@@ -73,6 +73,15 @@ def find_hand_marker(bgr: np.ndarray, marker: MarkerColour | str = "red", min_ar
     is the mean colour margin (how saturated the marker looks).
     """
     mc = colour(marker) if isinstance(marker, str) else marker
+    x0, y0 = 0, 0
+    if bgr.ndim != 3 or bgr.shape[2] < 3:
+        raise ValueError("find-hand-marker needs a colour (BGR) picture")
+    if window is not None:          # classified and scored inside the window only (each pixel on its own)
+        got = clip_window(window, bgr.shape)
+        if got is None:
+            return None
+        x0, y0, x1, y1 = got
+        bgr = bgr[y0:y1, x0:x1]
     mask = mc.classify(bgr)
-    blobs = find_blobs(mask, mc.score(bgr), window=window, min_area=min_area, max_area=max_area)
+    blobs = blobs_of(mask, lambda ys, xs: mc.score(bgr[ys, xs]), (x0, y0), min_area, max_area)
     return blobs[0] if blobs else None

@@ -44,10 +44,25 @@ class Motion:
 
 
 def changed(diff: np.ndarray, level: int = 30, open_size: int = 3) -> np.ndarray:
-    """Binary mask of pixels whose difference exceeds *level*, with specks of sensor noise opened away."""
+    """Binary mask of pixels whose difference exceeds *level*, with specks of sensor noise opened away.
+
+    The opening is done only on the box round the pixels above *level*,
+    grown by the opening's reach: an opening by a symmetric square never
+    sets a pixel that was not set, and inside the grown box every pixel sees
+    the neighbours (or the image border) it sees in the whole frame, so the
+    mask is the whole frame's to the bit (``tests/vision/test_blobs_exact.py``).
+    """
     _, m = cv2.threshold(diff, level, 1, cv2.THRESH_BINARY)
     if open_size > 1:
-        m = cv2.morphologyEx(m, cv2.MORPH_OPEN, np.ones((open_size, open_size), np.uint8))
+        x, y, w, h = cv2.boundingRect(m)
+        if w == 0 or h == 0:
+            return m
+        r = 2 * (open_size // 2) + 1        # erosion then dilation: twice the kernel's half, and one
+        H, W = m.shape[:2]
+        x0, y0, x1, y1 = max(x - r, 0), max(y - r, 0), min(x + w + r, W), min(y + h + r, H)
+        out = np.zeros_like(m)
+        out[y0:y1, x0:x1] = cv2.morphologyEx(m[y0:y1, x0:x1], cv2.MORPH_OPEN, np.ones((open_size, open_size), np.uint8))
+        return out
     return m
 
 
