@@ -89,6 +89,15 @@ def updated(cal: Calibration, move, seen) -> Calibration:
     return Calibration(full[:3], full, cal.moves, cal.vectors, cal.condition)
 
 
+#: The parts of the spec that are the three-move loop's, shared with ``calibrate-with-triangle``
+LOOP_SPEC: dict = dict(
+    failures=("J is ill-conditioned", "a calibration move does not show in the images"), ensures=("J-valid",),
+    knows=("size: the calibration moves, a few degrees and mm", "threshold: the largest condition number of J"),
+    senses=("stereo-cameras",), coupling=("closed-loop", "each calibration move", "three independent moves seen"),
+    family=FAMILY, level="ground",
+)
+
+
 @behaviour(
     "calibrate",
     objective="Find the approximate map J between hand motion and image motion: move each motor a little, "
@@ -97,11 +106,8 @@ def updated(cal: Calibration, move, seen) -> Calibration:
     assumptions=("the map is linear over the working area of one pick (§5.2)", "the cameras do not move",
                  "the hand stays in view of both cameras for small motor moves"),
     uses=("hand-move-motors", "locate-hand-stereo"),
-    failures=("J is ill-conditioned", "a calibration move does not show in the images"),
-    requires=("hand-empty", "camera-sees-hand"), ensures=("J-valid",),
-    knows=("size: the calibration moves, a few degrees and mm", "threshold: the largest condition number of J"),
-    senses=("stereo-cameras",), coupling=("closed-loop", "each calibration move", "three independent moves seen"),
-    section="§5.2, §7.4, appendix A", family=FAMILY, level="ground",
+    requires=("hand-empty", "camera-sees-hand"), **LOOP_SPEC,
+    section="§5.2, §7.4, appendix A",
     returns="(Calibration, StereoHand after the moves)",
 )
 def calibrate(ctx, hand: StereoHand):

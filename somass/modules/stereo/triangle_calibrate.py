@@ -10,8 +10,7 @@ of the hand" (§7.1: a longer name marks a variant).
 """
 from __future__ import annotations
 
-from somass.modules.stereo.calibrate import STEPS, estimate
-from somass.modules.stereo.design import FAMILY
+from somass.modules.stereo.calibrate import LOOP_SPEC, STEPS, estimate
 from somass.modules.stereo.devices import motor_arm
 from somass.modules.stereo.three_moves import measure
 from somass.modules.stereo.triangle_views import TrianglePair
@@ -26,11 +25,8 @@ from somass.registry import behaviour, param
     assumptions=("the map is linear over the working area (§5.2)", "the cameras do not move",
                  "both triangles stay in view of both cameras for small motor moves"),
     uses=("hand-move-motors", "find-triangles-stereo"),
-    failures=("J is ill-conditioned", "a calibration move does not show in the images"),
-    requires=("camera-sees-hand",), ensures=("J-valid",),
-    knows=("size: the calibration moves, a few degrees and mm", "threshold: the largest condition number of J"),
-    senses=("stereo-cameras",), coupling=("closed-loop", "each calibration move", "three independent moves seen"),
-    section="§5.2, §5.3.1, appendix A (calibrate-with-block)", family=FAMILY, level="ground",
+    requires=("camera-sees-hand",), **LOOP_SPEC,
+    section="§5.2, §5.3.1, appendix A (calibrate-with-block)",
     returns="(Calibration, TrianglePair after the moves, the moves made)",
 )
 def calibrate_with_triangle(ctx, tips: TrianglePair):
