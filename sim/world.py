@@ -31,6 +31,7 @@ touch anything it is taken ``Physics.coarse`` at a time.
 """
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass, field
 from typing import Callable, Protocol
 
@@ -64,6 +65,8 @@ class World(Pushers, Jaw, Settling, Bodies):
     def __post_init__(self) -> None:
         self.events: list[Event] = []
         self._cube_solids = CubeSolids()
+        self._hand_kept: tuple | None = None        # (hand pose, jaw and edge key, solids): see _hand_solids
+        self._regrasp_solid: tuple | None = None
         self.actors: list[Actor] = []
         #: what else a camera sees, each a callable giving drawables (sim.triangles' cards, §5.3.1)
         self.fixtures: list[Callable[[], list]] = []
@@ -137,22 +140,42 @@ class World(Pushers, Jaw, Settling, Bodies):
         for name in sorted(self.parts):
             p = self.parts[name]
             out.extend(self._cube_solids.of(p, self.part_pose(name) if name == self.held else None))
+        out.extend(self._hand_solids())
+        if self.regrasp is not None:
+            r = self.regrasp
+            kept = self._regrasp_solid
+            if kept is None or kept[0] is not r:
+                kept = self._regrasp_solid = (r, Solid(Transform.xyz_rz(r.x, r.y, r.height / 2),
+                                                       (r.size[0], r.size[1], r.height), "regrasp", "regrasp"))
+            out.append(kept[1])
+        for f in self.fixtures:
+            out.extend(f())
+        return out
+
+    def _hand_solids(self) -> list[Solid]:
+        """The palm, the marker, the fingers and the edge where the hand is, remembered while it stays put.
+
+        A camera grabs many frames while the hand is still (the head moving,
+        a look before a move); the arm makes a new pose object whenever the
+        hand moves, so the same object, jaw width and edge heights give the
+        very solids made last time (immutable), and the same frame.
+        """
+        e = self._edge
+        key = struct.pack("3d", self.jaw_width, e.lo, e.hi) if e is not None else struct.pack("d", self.jaw_width)
+        kept = self._hand_kept
+        if kept is not None and kept[0] is self.hand_pose and kept[1] == key and kept[3] is self.hand_geometry \
+                and kept[4] is self.edge_geometry:
+            return kept[2]
         hg = self.hand_geometry
         top = hg.finger_length - hg.tip_length / 2
-        out.append(Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] / 2), hg.palm, "hand", "hand"))
-        out.append(Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] + hg.marker[2] / 2),
-                         hg.marker, "marker", "hand"))
+        out = [Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] / 2), hg.palm, "hand", "hand"),
+               Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] + hg.marker[2] / 2),
+                     hg.marker, "marker", "hand")]
         out.extend(self._finger_boxes())
-        if self._edge is not None:
+        if e is not None:
             eg = self.edge_geometry
-            e = self._edge
             x, y, _ = self.hand_pose.position
             pose = Transform.xyz_rz(x, y, (e.lo + e.hi) / 2, self.hand_pose.yaw)
             out.append(Solid(pose, (eg.thickness, eg.length, eg.height), "edge", "edge"))
-        if self.regrasp is not None:
-            r = self.regrasp
-            out.append(Solid(Transform.xyz_rz(r.x, r.y, r.height / 2), (r.size[0], r.size[1], r.height),
-                             "regrasp", "regrasp"))
-        for f in self.fixtures:
-            out.extend(f())
+        self._hand_kept = (self.hand_pose, key, out, self.hand_geometry, self.edge_geometry)
         return out

@@ -276,3 +276,35 @@ def test_the_pushers_targets_are_remembered_only_for_the_same_hand_pose_jaw_and_
     assert narrower == w._compute_targets()
     w.edge_down = True
     assert w._pusher_targets() == w._compute_targets() != narrower
+
+
+def _as_tuples(solids):
+    return [(s.pose.matrix.tobytes(), s.size, s.material, s.owner) for s in solids]
+
+
+def test_the_hand_solids_are_remembered_only_for_the_same_hand_pose_jaw_and_edge():
+    """World.solids() hands back the very hand solids while the hand stays put, fresh ones once anything moves."""
+    w, p, arm, grip, edge = _world(BAR)
+    first = w.solids()
+    again = w.solids()
+    hand = [s for s in first if s.owner != "p"]
+    assert [s for s in again if s.owner != "p"] == hand and all(a is b for a, b in zip(hand, again[-len(hand):]))
+
+    def fresh():            # what the hand's solids are, made afresh
+        w._hand_kept = None
+        return _as_tuples(w._hand_solids())
+
+    for change in (lambda: setattr(w, "hand_pose", Transform.xyz_rz(0.0, 300.0, 300.0, 0.0)),   # equal, new object
+                   lambda: setattr(w, "hand_pose", Transform.xyz_rz(5.0, 300.0, 250.0, 30.0)),
+                   lambda: setattr(w, "jaw_width", 20.0),
+                   lambda: setattr(w._edge, "lo", w._edge.lo - 7.0)):
+        before = w._hand_solids()
+        change()
+        now = w._hand_solids()
+        assert now is not before
+        assert _as_tuples(now) == fresh()
+    arm.move(10.0, 0.0, -20.0)
+    grip.close()
+    edge.lower()
+    w.advance(1.0)
+    assert _as_tuples(w._hand_solids()) == fresh()
