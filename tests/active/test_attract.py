@@ -120,3 +120,75 @@ def test_two_blocks_showing_one_edge_each_are_compared_with_a_k_seen_before():
         misalignment(held, table)
     d = misalignment(held, table, 0.9)
     assert abs(abs(d) - 7.0) < 0.5
+
+
+# --- hand-move-above-precise's edges, read from the frame (edge_line, contact_offset) ---------------------
+
+CLOTH_BGR = (22, 22, 24)
+WOOD_BGR = (60, 110, 170)
+
+
+def _frame(polys, dark=()):
+    """A colour frame with wooden quadrilaterals (anti-aliased, to 1/16 px) and black boxes drawn over them."""
+    import cv2
+    img = np.full((400, 400, 3), CLOTH_BGR, np.uint8)
+    for p in polys:
+        cv2.fillConvexPoly(img, np.round(np.array(p) * 16).astype(np.int32), WOOD_BGR, cv2.LINE_AA, 4)
+    for p in dark:
+        cv2.fillConvexPoly(img, np.round(np.array(p) * 16).astype(np.int32), (10, 10, 10), cv2.LINE_AA, 4)
+    return img
+
+
+def _block(x0, x1, y0, y1, lean=0.0):
+    """A block's image: vertical edges at x0 and x1 (at y0), leaning by *lean* px per row."""
+    return [(x0, y0), (x1, y0), (x1 + lean * (y1 - y0), y1), (x0 + lean * (y1 - y0), y1)]
+
+
+def _two(held, table, dark=()):
+    from somass.modules.active.seeing import shapes
+    img = _frame([held, table], dark)
+    hi, lo = sorted(shapes(img), key=lambda s: s.centroid[1])
+    return img, hi, lo
+
+
+@pytest.mark.parametrize("shift", [0.0, 0.3, 0.5, 0.8, 2.25, -1.6])
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_the_edges_offset_is_read_to_a_fraction_of_a_pixel(shift, side):
+    """The held block drawn *shift* px to the right of the table block, a plumb descent: the contact offset
+    is -shift to 0.15 px on either side, where the outline's polygon is good to a pixel or two."""
+    from somass.modules.active.attract import contact_offset, edge_line
+    img, held, table = _two(_block(150 + shift, 220 + shift, 100, 170), _block(150, 220, 230, 300))
+    hl, tl = edge_line(img, held, side), edge_line(img, table, side)
+    assert hl is not None and tl is not None
+    got = contact_offset(hl, tl, held.bottom, table.top, (0.0, -1.0))
+    assert got == pytest.approx(-shift, abs=0.15)
+
+
+def test_the_offset_is_carried_down_the_line_of_descent():
+    """Edges leaning 0.05 px a row (a vertical seen off-plumb), the descent along them: aligned blocks read 0;
+    the same picture with a plumb descent reads the lean carried over the gap."""
+    from somass.modules.active.attract import contact_offset, edge_line
+    lean = 0.05
+    held = _block(150, 220, 100, 170, lean)
+    table = _block(150 + lean * 130, 220 + lean * 130, 230, 300, lean)
+    img, h, t = _two(held, table)
+    hl, tl = edge_line(img, h, "right"), edge_line(img, t, "right")
+    assert hl is not None and tl is not None and hl[1] == pytest.approx(lean, abs=0.01)
+    assert contact_offset(hl, tl, h.bottom, t.top, (lean, 1.0)) == pytest.approx(0.0, abs=0.2)
+    plumb = contact_offset(hl, tl, h.bottom, t.top, (0.0, 1.0))
+    assert plumb == pytest.approx(lean * (t.top - h.bottom), abs=0.3)
+
+
+def test_a_finger_in_front_of_the_edge_does_not_move_it():
+    """A black finger hides the held block's right edge down to 45 % of its height (diagnosis seed 206's
+    side view): the fitted edge is the silhouette's envelope below it, not a line leaning into the finger."""
+    from somass.modules.active.attract import edge_line
+    finger = [(195, 95), (230, 95), (230, 132), (195, 132)]
+    img, held, _ = _two(_block(150, 220, 100, 170), _block(150, 220, 230, 300), dark=[finger])
+    line = edge_line(img, held, "right")
+    img2, held2, _ = _two(_block(150, 220, 100, 170), _block(150, 220, 230, 300))
+    ref = edge_line(img2, held2, "right")
+    assert line is not None and ref is not None
+    y = held.bottom
+    assert line[0] + line[1] * y == pytest.approx(ref[0] + ref[1] * y, abs=0.2)
+    assert abs(line[1]) < 0.01
