@@ -58,6 +58,9 @@ RISE = 120.0
 VIEW_GAP = {"tilt": "view-gap", "edges": "view-gap-edges"}
 #: pixels: the small window of the feedback-rate measurement (§6.9)
 WINDOW = 40
+#: ``--json``'s last line, exactly the issue's keys (issue 14, "Experiment")
+SUMMARY_KEYS = ("n", "failures", "verified", "mean_position_error_mm", "max_position_error_mm",
+                "mean_orientation_error_deg", "max_gap_mm", "mean_moves", "occluded_starts", "occluded_resolved")
 #: looks timed for the processing-bound rate (the median is kept: the machine is shared)
 CPU_REPEATS = 7
 
@@ -123,6 +126,12 @@ class ActiveReport:
     view_gap: str = "tilt"
 
     def summary(self) -> dict[str, Any]:
+        """``--json``'s last line: exactly :data:`SUMMARY_KEYS` (the rest is in :meth:`figures`)."""
+        f = self.figures()
+        return {k: f[k] for k in SUMMARY_KEYS}
+
+    def figures(self) -> dict[str, Any]:
+        """Every figure of the table: the summary's, the gaps at the visual stop, the rates, the times."""
         done = [t for t in self.trials if t.position_error is not None]
         pos = [t.position_error for t in done if t.position_error is not None]
         yaw = [t.orientation_error for t in done if t.orientation_error is not None]
@@ -326,6 +335,14 @@ def command(n: int, seed: int, cell_path: str, view_gap: str, trial: Callable[[d
 
 
 def rows(rep: ActiveReport) -> list[dict[str, Any]]:
+    """``--json``'s lines before the summary: one per stack, then ``{"figures": …, "thesis": …}`` (the table's
+    other figures: the gaps at the visual stop, the rates, the times), so the last line keeps the issue's keys."""
+    s = rep.figures()
+    return trial_rows(rep) + [{"figures": {k: v for k, v in s.items() if k not in SUMMARY_KEYS}, "thesis": THESIS}]
+
+
+def trial_rows(rep: ActiveReport) -> list[dict[str, Any]]:
+    """One row per stack (``--json`` and the CSV)."""
     def r(v, k=3):
         return round(float(v), k) if v is not None else None
     return [{"trial": t.index, "seed": rep.seed + t.index, "verified": t.verified, "failure": t.failure,
@@ -344,36 +361,48 @@ def csv_text(rep: ActiveReport) -> str:
             "pick_moves",
             "occluded", "resolved", "hz_mating", "sim_s", "wall_s", "cpu_s", "failure"]
     w.writerow(keys + ["goals"])
-    for row in rows(rep):
+    for row in trial_rows(rep):
         w.writerow([";".join(row[k]) if k == "occluded" else row[k] for k in keys]
                    + [" ".join(f"{g}:{m}" for g, m in row["goals"])])
     return buf.getvalue()
 
 
 def table(rep: ActiveReport) -> str:
-    s = rep.summary()
+    """The figures beside §6.9's (the thesis gives no count of stacks, no orientation error, no occlusion)."""
+    s = rep.figures()
+    n = s["n"]
 
     def f(v, unit="", k=2):
         return "?" if v is None else f"{v:.{k}f}{unit}"
-    lines = [f"stack-two-blocks: {s['n']} stacks from seed {s['seed']}, view-gap {s['view_gap']}",
+
+    def row(label: str, ours: str, thesis: str = "") -> str:
+        return f"{label:36}{ours:>26}   {thesis}".rstrip()
+    pos = [t.position_error for t in rep.trials if t.position_error is not None]
+    walls = [t.wall_s for t in rep.trials]
+    pct = f" ({100.0 * s['verified'] / n:.0f} %)" if n else ""
+    lines = [f"stack-two-blocks: {n} stacks from seed {s['seed']} (seeds {s['seed']}-{s['seed'] + n - 1}), "
+             f"view-gap {s['view_gap']}",
              "",
-             f"{'':34}{'somass':>18}  {'thesis (§6.9)':>16}",
-             f"{'stacks verified':34}{s['verified']:>11} of {s['n']:<4}  {'':>16}",
-             f"{'stacking error, mean (max)':34}{f(s['mean_position_error_mm'], ' mm'):>10} "
-             f"({f(s['max_position_error_mm'])}){'1-2 mm':>13}",
-             f"{'orientation error, mean':34}{f(s['mean_orientation_error_deg'], '°'):>18}  {'':>16}",
-             f"{'gap before release, max':34}{f(s['max_gap_mm'], ' mm'):>18}  {'< 1 mm':>16}",
-             f"{'  at the visual stop, mean (max)':34}{f(s['mean_stop_gap_mm'], ' mm'):>10} "
-             f"({f(s['max_stop_gap_mm'])})",
-             f"{'moves per goal, mean':34}{f(s['mean_moves'], '', 1):>18}  {'3-4':>16}",
-             f"{'occluded starts resolved':34}{s['occluded_resolved']:>11} of {s['occluded_starts']:<4}  {'':>16}",
-             f"{'feedback, full 512x512 frame':34}{f(s['hz_full'], ' Hz', 1):>18}  {'8 Hz (200x318)':>16}",
-             f"{'feedback, 40x40 window':34}{f(s['hz_window'], ' Hz', 1):>18}  {'12.5 Hz':>16}",
-             f"{'  mate-blocks looked at':34}{f(s['hz_mating'], ' Hz', 1):>18}  {'':>16}",
-             f"{'  bound by our processing, full':34}{f(s['hz_full_processing'], ' Hz', 0):>18}  {'':>16}",
-             f"{'  bound by our processing, 40x40':34}{f(s['hz_window_processing'], ' Hz', 0):>18}  {'':>16}",
-             f"{'time per stack: sim, wall, cpu':34}{f(s['mean_sim_s'], ' s', 0):>6} "
-             f"{f(s['mean_wall_s'], ' s', 1):>6} {f(s['mean_cpu_s'], ' s', 1):>5}",
+             row("", "somass", "thesis (§6.9)"),
+             row("stacks verified", f"{s['verified']} of {n}{pct}"),
+             row("stacking error, mean (max)", f"{f(s['mean_position_error_mm'], ' mm')} "
+                 f"({f(s['max_position_error_mm'])})", "1-2 mm"),
+             row("  within 1.5 mm / 2 mm", f"{sum(p <= 1.5 for p in pos)} / {sum(p <= 2.0 for p in pos)} "
+                 f"of {len(pos)}"),
+             row("orientation error, mean", f(s["mean_orientation_error_deg"], "°")),
+             row("gap before release, max", f(s["max_gap_mm"], " mm"), "< 1 mm"),
+             row("  at the visual stop, mean (max)", f"{f(s['mean_stop_gap_mm'], ' mm')} ({f(s['max_stop_gap_mm'])}), "
+                 f"{sum(t.stop_gap is not None for t in rep.trials)} stops"),
+             row("moves per goal, mean", f(s["mean_moves"], "", 1), "3-4"),
+             row("occluded starts resolved", f"{s['occluded_resolved']} of {s['occluded_starts']}"),
+             row("feedback, full 512x512 frame (sim)", f(s["hz_full"], " Hz", 1), "8 Hz (a 200x318 window)"),
+             row("feedback, 40x40 window (sim)", f(s["hz_window"], " Hz", 1), "12.5 Hz"),
+             row("  mate-blocks' looks, descending", f(s["hz_mating"], " Hz", 1)),
+             row("  bound by our processing, full", f(s["hz_full_processing"], " Hz", 0)),
+             row("  bound by our processing, 40x40", f(s["hz_window_processing"], " Hz", 0)),
+             row("time per stack: sim, wall, CPU", f"{f(s['mean_sim_s'], ' s', 0)}, {f(s['mean_wall_s'], ' s', 1)}, "
+                 f"{f(s['mean_cpu_s'], ' s', 1)}"),
+             row("  wall, max", f(max(walls) if walls else None, " s", 1)),
              ""]
     for t in rep.trials:
         if t.failure:

@@ -21,7 +21,8 @@ def run(*args: str):
     r = CliRunner().invoke(cli, ["experiment", "stack-two-blocks", "--seed", "3", "--json", *args])
     lines = r.output.strip().splitlines()
     rows = [json.loads(x) for x in lines if x.startswith("{")]
-    return r, rows[:-1], rows[-1]
+    figures = rows[-2]["figures"]
+    return r, rows[:-2], {**rows[-1], **figures}
 
 
 def untimed(rows):

@@ -90,13 +90,17 @@ def test_run_picks_the_active_cell_from_the_index_and_verifies():
 def test_the_experiment_prints_its_summary_as_the_last_json_line(tmp_path):
     out = tmp_path / "t.csv"
     r = CliRunner().invoke(cli, ["experiment", "stack-two-blocks", "-n", "1", "--seed", "3", "--json", "-o", str(out)])
-    s = json.loads(r.output.strip().splitlines()[-1])
-    for key in ("n", "failures", "verified", "mean_position_error_mm", "max_position_error_mm",
-                "mean_orientation_error_deg", "max_gap_mm", "mean_moves", "occluded_starts", "occluded_resolved"):
-        assert key in s
+    lines = r.output.strip().splitlines()
+    s = json.loads(lines[-1])
+    assert tuple(s) == ("n", "failures", "verified", "mean_position_error_mm", "max_position_error_mm",
+                        "mean_orientation_error_deg", "max_gap_mm", "mean_moves", "occluded_starts",
+                        "occluded_resolved")       # exactly the keys
     assert s["n"] == 1 and s["verified"] == 1 and s["failures"] == 0 and r.exit_code == 0
     assert s["max_gap_mm"] < 1.0 and s["max_position_error_mm"] < 5.0 and s["mean_moves"] >= 1
-    assert s["hz_window"] > s["hz_full"] > 0
+    f = json.loads(lines[-2])["figures"]                # the table's other figures, the line before
+    assert f["hz_full"] == 25.0 and f["hz_window"] == 400.0      # the grabber's 40 ms frame, a 1/16 share
+    assert f["hz_window_processing"] > 0 and f["hz_full_processing"] > 0
+    assert json.loads(lines[-3])["seed"] == 3
     assert out.read_text().count("\n") == 2
 
 

@@ -47,6 +47,12 @@ def main() -> None:
           f"{np.mean(err) if err else float('nan'):.2f} mm (goal <= 1.5); gap at release max "
           f"{max(gaps) if gaps else float('nan'):.2f} mm (goal < 1); wall per stack mean "
           f"{np.mean([r.wall_s for r in rows]):.1f} s, CPU {np.mean([r.cpu_s for r in rows]):.1f} s (goal <= 10 s wall)")
+    full = st.median(r.cpu_full_ms for r in rows)
+    win = st.median(r.cpu_window_ms for r in rows)
+    if full and win:
+        print(f"CPU of one look's image processing (rendering excluded), median: full frame {full:.2f} ms "
+              f"({1000 / full:.0f} Hz), 40x40 window {win:.3f} ms ({1000 / win:.0f} Hz); the thesis: 8 Hz and 12.5 Hz, "
+              f"processing-bound (§6.9); our simulated rates are the grabber's 25 Hz and 400 Hz")
 
 
 if __name__ == "__main__":
