@@ -140,8 +140,8 @@ class ActiveReport:
         moves = [m for t in self.trials for _, m in t.goals]
         occ = [t for t in self.trials if t.occluded]
 
-        def r(v):
-            return round(float(v), 3) if v is not None else None
+        def r(v):   # + 0.0: a gap of -0.0004 mm is 0.0, not -0.0
+            return round(float(v), 3) + 0.0 if v is not None else None
 
         def mean(xs):
             xs = [x for x in xs if x is not None]
@@ -344,7 +344,7 @@ def rows(rep: ActiveReport) -> list[dict[str, Any]]:
 def trial_rows(rep: ActiveReport) -> list[dict[str, Any]]:
     """One row per stack (``--json`` and the CSV)."""
     def r(v, k=3):
-        return round(float(v), k) if v is not None else None
+        return round(float(v), k) + 0.0 if v is not None else None
     return [{"trial": t.index, "seed": rep.seed + t.index, "verified": t.verified, "failure": t.failure,
              "position_error_mm": r(t.position_error), "orientation_error_deg": r(t.orientation_error),
              "gap_mm": r(t.gap), "stop_gap_mm": r(t.stop_gap), "goals": [list(g) for g in t.goals], "pick_moves": t.pick_moves,
@@ -392,7 +392,7 @@ def table(rep: ActiveReport) -> str:
              row("orientation error, mean", f(s["mean_orientation_error_deg"], "°")),
              row("gap before release, max", f(s["max_gap_mm"], " mm"), "< 1 mm"),
              row("  at the visual stop, mean (max)", f"{f(s['mean_stop_gap_mm'], ' mm')} ({f(s['max_stop_gap_mm'])}), "
-                 f"{sum(t.stop_gap is not None for t in rep.trials)} stops"),
+                 f"stops {sum(t.stop_gap is not None for t in rep.trials)}"),
              row("moves per goal, mean", f(s["mean_moves"], "", 1), "3-4"),
              row("occluded starts resolved", f"{s['occluded_resolved']} of {s['occluded_starts']}"),
              row("feedback, full 512x512 frame (sim)", f(s["hz_full"], " Hz", 1), "8 Hz (a 200x318 window)"),
