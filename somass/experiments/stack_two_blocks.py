@@ -404,6 +404,13 @@ def table(rep: ActiveReport) -> str:
                  f"{f(s['mean_cpu_s'], ' s', 1)}"),
              row("  wall, max", f(max(walls) if walls else None, " s", 1)),
              ""]
+    by_module: dict[str, list[int]] = {}
+    for t in rep.trials:
+        if not t.verified:
+            by_module.setdefault(t.failed_module or "not verified (placed)", []).append(rep.seed + t.index)
+    if by_module:
+        lines.append("not verified, by module: " + "; ".join(
+            f"{m} {len(v)} ({', '.join(map(str, v))})" for m, v in sorted(by_module.items(), key=lambda kv: -len(kv[1]))))
     for t in rep.trials:
         if t.failure:
             lines.append(f"seed {rep.seed + t.index}: {t.failure}")
