@@ -279,3 +279,26 @@ def test_the_lowest_top_bound_is_the_disturbance_not_a_fit():
     assert FP._lowest_top(30.0, 1.0) == pytest.approx(reach * factor)
     assert FP._lowest_top(30.0, 2.0) == pytest.approx(2 * FP._lowest_top(30.0, 1.0))
     assert 75.0 < FP._lowest_top(30.0, 1.0) < 85.0
+
+
+def test_find_part_takes_the_other_edge_when_a_step_cuts_the_parallel_one_short():
+    """Default seed 7, b6 (the zed) reached first, 42° down: its lower far cube's far edge is nearly level
+    with the top's in the picture, so the far boundary has a 3 px notch and every corner's edge most
+    parallel to the fingertips is 6-8 px, under a cube's third (find-part failed 'no good edge (length
+    6 px)' three times).  It now takes the most parallel good edge at those corners, one of b6's top
+    faces' edges, and reach ends over the grasped cube."""
+    from somass.modules.single import find_part as FP
+
+    sc, ctx = _reach_to_find_part(7, "b6")
+    view = ctx.call("find-part")
+    s = view.tips.span / (sc.devices.gripper.width + ctx.hand_shape.finger_thickness)
+    assert view.edge.length >= FP.MIN_EDGE * ctx.cube * s
+    faces = _top_corners(sc, "b6").reshape(-1, 4, 2)
+    ends = [np.asarray(view.edge.start, float), np.asarray(view.edge.end, float)]
+    def off(q, a, b):
+        t = float(np.clip((q - a) @ (b - a) / float((b - a) @ (b - a)), 0.0, 1.0))
+        return float(np.linalg.norm(q - (a + t * (b - a))))
+    assert max(min(off(q, f[k], f[(k + 1) % 4]) for f in faces for k in range(4)) for q in ends) < 3.0
+    r = ctx.call("hand-approach", view)
+    p = sc.world.parts["b6"]
+    assert math.hypot(r.x - p.x, r.y - p.y) < 2.0, (r.x - p.x, r.y - p.y)

@@ -126,21 +126,32 @@ def find_part(ctx) -> PartView:
         u = tips.vector
         def tilt(e: ImageEdge) -> float:
             return abs(sv.line_angle(u, e.vector))
+        def good(e: ImageEdge) -> bool:
+            return MIN_EDGE * cube * s <= e.length <= MAX_EDGE * cube * s and tilt(e) <= MAX_TILT
         # the top corner first; if its edges are no good (a sliver of another part, or a spike where the
-        # hand cuts the outline: default seed 17's zed from nearly overhead), the next corners down
+        # hand cuts the outline: default seed 17's zed from nearly overhead), the next corners down.  The
+        # edge most parallel to the fingertips first, at each corner; only if no corner has a good one, the
+        # most parallel of the other edges at them: a step in the far boundary cuts the most parallel edge
+        # short (the zed's lower far cube, its far edge nearly level with the top's in the picture from 42°
+        # down: default seed 7's b6, 6 and 8 px edges either side of a 3 px notch, the next 16 px).
         order = [best_i] + [int(j) for j in np.argsort(best.corners[:, 1], kind="stable") if int(j) != best_i]
-        found = None
+        found, others = None, []
         for i in order[:CORNER_TRIES]:
             pair = top_edges(best, i, MIN_EDGE * cube * s, EDGE_FIT * cube * s)
             if pair is None:
                 why = "the object below the hand has no corners"
                 continue
             a, b = sorted(pair, key=tilt)
-            if not (MIN_EDGE * cube * s <= a.length <= MAX_EDGE * cube * s) or tilt(a) > MAX_TILT:
+            if not good(a):
                 why = f"no good edge (length {a.length:.0f} px, {tilt(a):.0f}° from the fingertips)"
+                if good(b):
+                    others.append((tilt(b), i, b, a))
                 continue
             found = (i, a, b)
             break
+        if found is None and others:
+            _, i, a, b = min(others, key=lambda t: t[0])
+            found = (i, a, b)
         if found is None:
             continue
         i, a, b = found
