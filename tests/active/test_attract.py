@@ -179,11 +179,15 @@ def test_the_offset_is_carried_down_the_line_of_descent():
     assert plumb == pytest.approx(lean * (t.top - h.bottom), abs=0.3)
 
 
-def test_a_finger_in_front_of_the_edge_does_not_move_it():
-    """A black finger hides the held block's right edge down to 45 % of its height (diagnosis seed 206's
-    side view): the fitted edge is the silhouette's envelope below it, not a line leaning into the finger."""
+@pytest.mark.parametrize("finger", [
+    [(195, 95), (230, 95), (230, 132), (195, 132)],          # square below (diagnosis seed 206)
+    [(190, 95), (230, 95), (230, 142), (205, 132)],          # its lower edge slanting
+    [(180, 95), (230, 95), (230, 145), (205, 140)],          # down to 60 %, its inner side slanting (seed 204)
+])
+def test_a_finger_in_front_of_the_edge_does_not_move_it(finger):
+    """A fingertip hides the held block's right edge down to 45-60 % of its height (diagnosis seeds 204 and
+    206's side views): the fitted edge is the silhouette's envelope below it, not a line leaning into it."""
     from somass.modules.active.attract import edge_line
-    finger = [(195, 95), (230, 95), (230, 132), (195, 132)]
     img, held, _ = _two(_block(150, 220, 100, 170), _block(150, 220, 230, 300), dark=[finger])
     line = edge_line(img, held, "right")
     img2, held2, _ = _two(_block(150, 220, 100, 170), _block(150, 220, 230, 300))

@@ -69,7 +69,8 @@ PRECISE_STOP_PX = 0.5
 #: The rows of a shape's height its vertical edges are fitted over (the fingertips hold the held block's upper
 #: corners; a top or bottom face seen shows at the ends).
 EDGE_ROWS = (0.3, 0.85)
-FIT_OUTLIER_PX = 1.0    #: pixels: rows inside the fit by more than this are left out of the next
+FIT_OUTLIER_PX = 1.0    #: pixels: a row within this of a line lies on it
+MAX_EDGE_SLOPE = 0.2    #: pixels of x a row: a vertical edge's image leans less (a fingertip's edge more)
 MIN_FIT_ROWS = 6
 SUBPIXEL_SPAN = 3       #: pixels each side of a row's outermost wood pixel weighed for the sub-pixel boundary
 #: The side whose vertical edges each camera aligns on (§6.6: the left camera the right edges, and vice versa).
@@ -118,7 +119,7 @@ def edge_line(bgr: np.ndarray, shape: Shape, side: str) -> tuple[float, float, f
     of the shape's middle (:data:`EDGE_ROWS` of its height), the boundary after the outermost wood pixel of
     the shape on that side; least squares, then again without the rows off it by more than
     :data:`FIT_OUTLIER_PX` inside it (a finger in front of the edge, a top or bottom face's outline turning
-    inwards), until no more are.  Returns (a, b, y0, y1), the
+    inwards): the line most rows lie on with the fewest outside it.  Returns (a, b, y0, y1), the
     rows used, or None.
 
     The rows are the shape's, not the polygon's edge's: the polygon breaks an edge where a fingertip or the
@@ -162,15 +163,24 @@ def edge_line(bgr: np.ndarray, shape: Shape, side: str) -> tuple[float, float, f
         return None
     Y, X = np.array(ys, float), np.array(xs, float)
     out = 1.0 if side == "right" else -1.0
-    keep = np.ones(len(Y), bool)
-    for _ in range(4):
-        # the silhouette's edge is the envelope: what hides part of it (a finger in front, a face's outline
-        # turning in) only ever moves a row's outermost wood inwards, so rows inside the fit are left out
-        b, a = np.polyfit(Y[keep], X[keep], 1)
-        ok = out * (X - (a + b * Y)) >= -FIT_OUTLIER_PX
-        if ok.sum() < MIN_FIT_ROWS or (ok == keep).all():
-            break
-        keep = ok
+    # the silhouette's edge is the envelope: what hides part of it (a fingertip in front, a face's outline
+    # turning in) only ever moves a row's outermost wood inwards.  Of the lines through two rows at least
+    # a fifth of the rows apart and within MAX_EDGE_SLOPE of vertical, the one most rows lie on (within
+    # FIT_OUTLIER_PX) with the fewest outside it; then least squares on the rows on it.  (Rejecting rows off
+    # a first fit instead locked onto a fingertip's slanting lower edge: diagnosis seed 204, slope -0.68.)
+    i, j = np.triu_indices(len(Y), k=max(len(Y) // 5, 2))
+    b = (X[j] - X[i]) / (Y[j] - Y[i])
+    ok = np.abs(b) <= MAX_EDGE_SLOPE
+    if not ok.any():
+        return None
+    i, b = i[ok], b[ok]
+    a = X[i] - b * Y[i]
+    res = out * (X[None, :] - (a[:, None] + b[:, None] * Y[None, :]))
+    score = (np.abs(res) <= FIT_OUTLIER_PX).sum(axis=1) - 3 * (res > FIT_OUTLIER_PX).sum(axis=1)
+    best = int(np.argmax(score))
+    keep = np.abs(res[best]) <= FIT_OUTLIER_PX
+    if keep.sum() < MIN_FIT_ROWS:
+        return None
     b, a = np.polyfit(Y[keep], X[keep], 1)
     return float(a), float(b), float(Y[keep].min()), float(Y[keep].max())
 
