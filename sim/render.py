@@ -122,6 +122,16 @@ def _clip_bounds(clip: tuple[int, int, int, int]) -> tuple[np.ndarray, np.ndarra
             np.array([(x1 + _AA_REACH) << _SHIFT, (y1 + _AA_REACH) << _SHIFT]))
 
 
+def _pressing_reach(half: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """Per box (half sizes n×3): its bounding radius, and the squared pressed-face bound when every box is
+    more than ``_TINY`` across (else None: the bounding spheres are used; see ``_pressing_candidates``)."""
+    radius = np.linalg.norm(half, axis=1)
+    if radius.min() > _TINY:
+        bound = np.linalg.norm(half + _CONTACT / 2, axis=1) + (_CONTACT + _SLACK)
+        return radius, bound * bound
+    return radius, None
+
+
 def grey(bgr) -> float:
     """The luminance a grey camera reads for a BGR value (ITU-R 601 weights)."""
     b, g, r = bgr
@@ -233,7 +243,7 @@ class Renderer:
         self._tones: dict[str, float] = {}
         self._ray_cache: dict[tuple, np.ndarray] = {}
         self._cloth_buf: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-        self._mat_cache: dict[tuple, tuple[np.ndarray, ...]] = {}
+        self._mat_cache: dict[tuple, tuple] = {}
         cloth_shadow = np.array(CLOTH, dtype=float) * lamp.ambient
         self._shadow_albedo = {1: np.array([grey(cloth_shadow)]), 3: cloth_shadow}
         #: the automatic gain's state (None until the first frame)
@@ -252,7 +262,7 @@ class Renderer:
             self._tones[owner] = t
         return t
 
-    def _materials(self, solids) -> tuple[np.ndarray, ...]:
+    def _materials(self, solids) -> tuple:
         """Per solid: material index, whether it is wood, wood tone (1 if not), half size, and corners in its own frame.
 
         Cached per list of (material, owner, size): the scene's make-up
@@ -268,7 +278,7 @@ class Renderer:
             local = _SIGNS[None] * half[:, None, :]
             if len(self._mat_cache) > _CACHE_LIMIT:
                 self._mat_cache.clear()
-            got = self._mat_cache[key] = (mat, is_wood, tone, half, local)
+            got = self._mat_cache[key] = (mat, is_wood, tone, half, local, _pressing_reach(half))
         return got
 
     def _background(self, camera: PinholeCamera, channels: int, step: int) -> np.ndarray:
@@ -364,8 +374,14 @@ class Renderer:
         ch = 3 if colour else 1
         x0, y0, ww, hh = self._clip(window)
         cam = camera if window is None else camera.window(x0, y0, ww, hh)
-        self._plates = [s for s in solids if isinstance(s, Plate)]     # flat cards, drawn by sim.plate after the boxes
-        solids = [s for s in solids if s.material in ALBEDO and not isinstance(s, Plate)]
+        plates: list[Plate] = []        # flat cards, drawn by sim.plate after the boxes
+        boxes = []
+        for s in solids:
+            if isinstance(s, Plate):
+                plates.append(s)
+            elif s.material in ALBEDO:
+                boxes.append(s)
+        self._plates, solids = plates, boxes
         settle = self.gain is None or dt is None
         step = self._step(1.0 if self.gain is None else self.gain)
         img = self._frame(camera, cam, solids, x0, y0, ww, hh, ch, step)
@@ -468,14 +484,16 @@ class Renderer:
     def _vignette_at(self, polys: np.ndarray, x0: int, y0: int) -> np.ndarray:
         """The vignetting factor at each polygon's centroid (polys in fixed-point window pixels)."""
         h, w = self._vig.shape
-        c = np.rint(polys.mean(axis=1) / _ONE).astype(np.int64)
+        # the corners' integer sum over (k · 2**_SHIFT): the mean's value to the bit (both exact, then one rounding)
+        c = np.rint(polys.sum(axis=1) / (polys.shape[1] * _ONE)).astype(np.int64)
         c += (x0, y0)
         np.maximum(c, 0, out=c)
         np.minimum(c, (w - 1, h - 1), out=c)
         return self._vig[c[:, 1], c[:, 0]]
 
     @staticmethod
-    def _pressing_candidates(vfc: np.ndarray, vi: np.ndarray, ctr: np.ndarray, half: np.ndarray):
+    def _pressing_candidates(vfc: np.ndarray, vi: np.ndarray, ctr: np.ndarray, half: np.ndarray,
+                             reach: tuple[np.ndarray, np.ndarray | None] | None = None):
         """The (face, box) pairs, as index arrays, that the pressed-face test must look at.
 
         A face of box i is pressed against box j when its corners, pushed
@@ -485,15 +503,15 @@ class Renderer:
         touching neighbours before the exact test.  That bound is tighter than
         the bounding-sphere overlap for every box more than ``2 * _CONTACT``
         across (all the world's boxes), so the faces dropped are the same; a
-        scene with a smaller box takes the bounding spheres.
+        scene with a smaller box takes the bounding spheres.  *reach* is
+        :func:`_pressing_reach` of *half* (the renderer keeps it per scene make-up).
         """
-        reach = np.linalg.norm(half, axis=1)
+        radius, bound2 = _pressing_reach(half) if reach is None else reach
         d2 = (vfc ** 2).sum(1)[:, None] + (ctr ** 2).sum(1)[None, :] - 2.0 * vfc @ ctr.T            # m,n
-        if reach.min() > _TINY:
-            bound = np.linalg.norm(half + _CONTACT / 2, axis=1) + (_CONTACT + _SLACK)
-            near = d2 < (bound * bound)[None, :]
+        if bound2 is not None:
+            near = d2 < bound2[None, :]
         else:
-            near = d2 < (reach[vi][:, None] + reach[None, :]) ** 2
+            near = d2 < (radius[vi][:, None] + radius[None, :]) ** 2
         near[np.arange(len(vi)), vi] = False
         return np.nonzero(near)
 
@@ -510,7 +528,7 @@ class Renderer:
         bounds = None if clip is None else _clip_bounds(clip)
         mats = np.array([s.pose.matrix for s in solids])                     # n,4,4
         rot, ctr = mats[:, :3, :3], mats[:, :3, 3]
-        mat, is_wood, tone, half, local = self._materials(solids)           # half: n,3; local: n,8,3
+        mat, is_wood, tone, half, local, reach = self._materials(solids)    # half: n,3; local: n,8,3
         corners = np.matmul(local, rot.transpose(0, 2, 1)) + ctr[:, None, :]
         cpos = cam.position
         lamp = self.lamp
@@ -525,7 +543,7 @@ class Renderer:
         # --- cast shadows on the table (only from what stands below the lamp)
         if nb:
             suv = uv_all[8 * n:].reshape(nb, 8, 2)
-            seen = np.isfinite(suv).all(axis=(1, 2))
+            seen = np.isfinite(suv).reshape(nb, 16).all(axis=1)        # every coordinate of its 8 corners
             seen[seen] &= _inside(suv[seen], ww, hh)
             if seen.any():
                 fixed = (suv[seen] * _ONE).astype(np.int32)
@@ -538,14 +556,14 @@ class Renderer:
         normals = rot[:, :, _FACE_AXIS].transpose(0, 2, 1) * _FACE_SIGN[None, :, None]     # n,6,3
         fc = ctr[:, None, :] + normals * half[:, _FACE_AXIS, None]                             # n,6,3
         facing = np.einsum("nfk,nfk->nf", cpos - fc, normals) > 1e-9
-        ok = np.isfinite(uv).all(axis=(1, 2))
+        ok = np.isfinite(uv).reshape(n, 16).all(axis=1)
         facing &= ok[:, None]
         vi, vf = np.nonzero(facing)
         if len(vi) == 0:
             return None
         # drop faces pressed against another box (inside a part, a fingertip under its finger, a part
         # on the table): every corner, pushed 1 mm out along the normal, lies inside that other box
-        r, c = self._pressing_candidates(fc[vi, vf], vi, ctr, half)
+        r, c = self._pressing_candidates(fc[vi, vf], vi, ctr, half, reach)
         if len(r):
             pushed = corners[vi[r][:, None], _FACES[vf[r]]] + normals[vi[r], vf[r]][:, None, :] * _CONTACT   # p,4,3
             local = np.matmul(pushed - ctr[c][:, None, :], rot[c])                                        # p,4,3
@@ -581,21 +599,32 @@ class Renderer:
         albedo = (_ALBEDO_GREY if ch == 1 else _ALBEDO_BGR)[mat[vi]]
         cols = (albedo * (light * tone[vi])[:, None]).tolist()
         woods = is_wood[vi]
-        sh = shares.tolist() if shares is not None else [1.0] * len(vi)    # a thin face's share (sim.outline)
+        sh = shares.tolist() if shares is not None else None    # a thin face's share (sim.outline)
         if not woods.any():
-            for poly, col, a in zip(polys, cols, sh):
-                fill(img, poly, col, a, _SHIFT)
+            if sh is None:
+                for poly, col in zip(polys, cols):
+                    cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+            else:
+                for poly, col, a in zip(polys, cols, sh):
+                    fill(img, poly, col, a, _SHIFT)
             return None
         first = int(np.argmax(woods))
         wp = polys[woods]
         lo = np.maximum(wp.min(axis=(0, 1)) // (1 << _SHIFT) - 1, 0)
         hi = np.minimum(wp.max(axis=(0, 1)) // (1 << _SHIFT) + 2, (ww, hh))
-        for poly, col, a in zip(polys[:first], cols[:first], sh[:first]):
-            fill(img, poly, col, a, _SHIFT)
         flags = np.where(woods, 255, 0).tolist()
-        for poly, col, flag, a in zip(polys[first:], cols[first:], flags[first:], sh[first:]):
-            fill(img, poly, col, a, _SHIFT)
-            cv2.fillConvexPoly(mask, poly, flag, cv2.LINE_8, _SHIFT)
+        if sh is None:          # the plain fill (sim.outline.fill with a share of 1), without its call
+            for poly, col in zip(polys[:first], cols[:first]):
+                cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+            for poly, col, flag in zip(polys[first:], cols[first:], flags[first:]):
+                cv2.fillConvexPoly(img, poly, col, cv2.LINE_AA, _SHIFT)
+                cv2.fillConvexPoly(mask, poly, flag, cv2.LINE_8, _SHIFT)
+        else:
+            for poly, col, a in zip(polys[:first], cols[:first], sh[:first]):
+                fill(img, poly, col, a, _SHIFT)
+            for poly, col, flag, a in zip(polys[first:], cols[first:], flags[first:], sh[first:]):
+                fill(img, poly, col, a, _SHIFT)
+                cv2.fillConvexPoly(mask, poly, flag, cv2.LINE_8, _SHIFT)
         if (hi <= lo).any():
             return None
         return int(lo[0]), int(lo[1]), int(hi[0]), int(hi[1])
