@@ -129,6 +129,23 @@ def _yaws(held: Shape, table: Shape, k_known: float | None = None) -> tuple[floa
     return yt - yh, None
 
 
+def robust_misalignment(looks, turned: float, sense: float) -> float:
+    """The misalignment now (degrees), the median over every look of what it read less the turns made since.
+
+    The wrist's turns are good to a fraction of a degree, a look is not: a held block seen nearly face on
+    shows a vertical edge (leaning some 18° in perspective near the image edge) where its second bottom edge
+    would be, and one look in three or four reads 10-20° off (diagnosis seed 203: readings off by +6, +5,
+    +15, +5, +5, +2, +19° against the truth).  Each look, carried forward by the turns made after it
+    (``sense``: image degrees per wrist degree, ±1), is an estimate of the misalignment now; their median
+    outvotes a wild one once there are three.  *looks* are (reading, wrist degrees turned when read).
+    """
+    if not looks:
+        raise ValueError("no look")
+    last = looks[-1][0]
+    now = [last + _wrap90(d - sense * (turned - t) - last) for d, t in looks]
+    return float(np.median(now))
+
+
 def _clearest(servo: BlockServo) -> str:
     """The camera that sees the table block's bottom edges most clearly: the longer of its two shorter edges."""
     def score(cam: str) -> float:
@@ -174,10 +191,12 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
             servo = ctx.call("track-blocks", servo, None)
             cam = _clearest(servo)
     sense = 1.0           # image yaw per wrist degree: learnt from the first turn
-    d = 0.0
+    d = est = 0.0
     k_known: float | None = None
     last: float | None = None
     gain = 1.0
+    looks: list[tuple[float, float]] = []     # (reading, wrist turned in this loop when it was read)
+    turned = 0.0
     for turn in range(MAX_TURNS + 1):
         try:
             d, k = _yaws(servo.held[cam].shape, servo.table[cam].shape, k_known)
@@ -185,32 +204,36 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
             k_known = k if k is not None else k_known
         except ValueError as exc:
             raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
-        if abs(d) < PARALLEL_TOL:
-            return total
+        looks.append((d, turned))
+        est = robust_misalignment(looks, turned, sense)
+        if abs(est) < PARALLEL_TOL and abs(d) < SETTLED_DEG:
+            return total            # parallel, and the last look does not say otherwise
         if turn == MAX_TURNS:
-            if gain < 1.0 and abs(d) < SETTLED_DEG:
+            if len(looks) >= 3 and abs(est) < SETTLED_DEG:
                 return total        # the readings scatter about parallel: as near as the looks can tell
             break
-        if last is not None and d * last < 0:
+        if last is not None and est * last < 0:
             gain = max(0.5, 0.7 * gain)    # overshot: the readings scatter by a few degrees (seed 110)
-        last = d
-        a = gain * d / sense
+        last = est
+        a = gain * est / sense
         if turn == 0:
             a = max(-FIRST_TURN_LIMIT, min(FIRST_TURN_LIMIT, a))
         ctx.call("hand-rotate", a)
         arm.wait()
         servo.rotations += 1
         total += a
+        turned += a
         servo = ctx.call("track-blocks", servo, None)
-        try:
-            d_after = misalignment(servo.held[cam].shape, servo.table[cam].shape, k_known)
-        except ValueError as exc:
-            raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
         if turn == 0:
+            try:
+                d_after = misalignment(servo.held[cam].shape, servo.table[cam].shape, k_known)
+            except ValueError as exc:
+                raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
             seen = _wrap90(d - d_after)
             if abs(seen) < 0.2 * abs(a):
                 raise ModuleFailure("hand-with-block-rotate-to-parallel", f"a turn of {a:.0f}° showed "
                                                                            f"{seen:.1f}° in the {cam} camera")
             sense = math.copysign(1.0, seen / a)
     raise ModuleFailure("hand-with-block-rotate-to-parallel", f"not parallel after {MAX_TURNS} turns "
-                                                               f"({d:.1f}° in the {cam} camera)")
+                                                               f"({est:.1f}° in the {cam} camera, the median "
+                                                               f"of {len(looks)} looks; the last read {d:.1f}°)")

@@ -1,0 +1,88 @@
+"""``hand-with-block-rotate-to-parallel`` outvotes a wild look (thesis §6.6, figure 6-6).
+
+A held block seen nearly face on shows a vertical edge where its second bottom edge would be, and that look
+reads the misalignment 10-20° off (diagnosis seed 203: six turns chasing such looks, 'not parallel after 6
+turns').  The wrist's turns are good, so each look carried forward by the turns made since estimates the
+misalignment now, and the module turns by their median.
+
+* the median itself, as a table;
+* on drawn frames, a look in three misread by 18°: the module still ends parallel;
+* on the cell (seed 203), the condition (every look off the truth by more than the tolerance) checked, and
+  the yaw afterwards within the scoring's tolerance.
+"""
+from __future__ import annotations
+
+import pytest
+
+import somass.modules.active.rotate_block as rb
+from somass.modules.active.design import CAMERAS
+from somass.modules.active.rotate_block import (PARALLEL_TOL, _wrap90, hand_with_block_rotate_to_parallel,
+                                                robust_misalignment)
+from somass.modules.active.state import BlockServo
+
+from .test_align_recovery import TurningCube, above_the_blocks, yaw_between
+from .test_attract import cube_bottom
+
+
+@pytest.mark.parametrize("looks, turned, sense, want", [
+    ([(10.0, 0.0)], 0.0, 1.0, 10.0),                                  # one look: what it read
+    ([(10.0, 0.0)], 10.0, 1.0, 0.0),                                  # turned by it since: nothing left
+    ([(10.0, 0.0), (1.0, 9.0), (20.0, 9.5)], 9.5, 1.0, 0.5),          # the third look is wild: outvoted
+    ([(-8.0, 0.0), (0.5, 8.0), (2.0, 8.0)], 8.0, -1.0, 0.5),          # the wrist turns the image the other way
+    ([(44.0, 0.0), (-44.0, 0.0), (44.5, 0.0)], 0.0, 1.0, 44.5),       # -44° is 46° (a cube repeats every 90°)
+])
+def test_the_misalignment_now_is_the_median_of_the_looks_carried_forward(looks, turned, sense, want):
+    assert robust_misalignment(looks, turned, sense) == pytest.approx(want, abs=1e-9)
+
+
+class MisreadingCube(TurningCube):
+    """TurningCube whose looks 2, 5, 8 … of the held block is drawn *wild* degrees off its true yaw."""
+
+    def __init__(self, held: float, table: float, sense: float, k: float, wild: float):
+        super().__init__(held, table, sense, k)
+        self.wild, self.looks = wild, 0
+
+    def call(self, name, *args):
+        if name != "track-blocks":
+            return super().call(name, *args)
+        servo = args[0]
+        self.looks += 1
+        off = self.wild if self.looks % 3 == 2 else 0.0     # the first look after a turn
+        for cam in CAMERAS:
+            servo.held[cam] = rb_shape(self.held + off, self.k, (200.0, 150.0))
+            servo.table[cam] = rb_shape(self.table, self.k, (200.0, 350.0))
+        return servo
+
+
+def rb_shape(yaw: float, k: float, at):
+    from types import SimpleNamespace
+    return SimpleNamespace(shape=cube_bottom(yaw, k, at=at))
+
+
+@pytest.mark.parametrize("held, table, sense, wild", [(30.0, 5.0, 1.0, 18.0), (30.0, 5.0, -1.0, -18.0),
+                                                      (-10.0, 12.0, -1.0, 15.0)])
+def test_a_wild_look_in_three_does_not_keep_the_block_from_parallel(held, table, sense, wild):
+    world = MisreadingCube(held, table, sense, 0.6, wild)
+    hand_with_block_rotate_to_parallel(world, BlockServo({}, {}))
+    assert world.looks >= 3                                   # a wild look was among them
+    assert abs(_wrap90(world.held - world.table)) < 2.0 * PARALLEL_TOL
+
+
+def test_on_the_cell_a_wild_look_is_outvoted(monkeypatch):
+    """Diagnosis seed 203 (at 494b2e9: 'not parallel after 6 turns', its looks 2-19° off the truth): the stack's
+    yaw afterwards is within the scoring's tolerance, though every look is biased (4-6° here)."""
+    t, ctx = above_the_blocks(203)
+    w = t.cell.world
+    errors: list[float] = []
+    yaws = rb._yaws
+
+    def recording(held, table, k_known=None):
+        out = yaws(held, table, k_known)
+        other = next(n for n in ("b1", "b2") if n != w.held)
+        truth = _wrap90(w.part_pose(other).yaw - w.part_pose(w.held).yaw)
+        errors.append(abs(_wrap90(_wrap90(out[0]) - truth)))
+        return out
+    monkeypatch.setattr(rb, "_yaws", recording)
+    ctx.call("align-blocks")
+    assert errors and min(errors) > PARALLEL_TOL             # the condition: no look tells parallel to 1.5°
+    assert yaw_between(w) < 10.0                              # sim.score.STACK_YAW_TOL
