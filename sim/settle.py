@@ -49,6 +49,15 @@ def _footprint(p: Part, centre: np.ndarray) -> np.ndarray:
     return corners @ r.T + np.array([cx, cy])
 
 
+#: mm added to a bounding circle before it rules an overlap out (far above float32 rounding, far below a cube)
+_CLEAR = 1.0
+
+
+def _reach(p: Part) -> float:
+    """The radius round (p.x, p.y) that holds every cube's footprint of *p* (its cells' offsets, turned by any yaw)."""
+    return max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * math.sqrt(0.5)
+
+
 def _overlaps(a: np.ndarray, b: np.ndarray) -> bool:
     area, _ = cv2.intersectConvexConvex(a.astype(np.float32), b.astype(np.float32))
     return area > 1e-3
@@ -170,7 +179,13 @@ class Settling:
         # the 8 corners project onto 4 distinct points; a polygon with repeated vertices is degenerate
         # for cv2.intersectConvexConvex (it then finds no overlap), so take their convex hull
         hull = cv2.convexHull(fp.astype(np.float32)).reshape(-1, 2)
+        # a part whose bounding circle is clear of the tip's cannot overlap it: skipped before its cubes are
+        # made (the result is the same: only overlapping cubes lower *best*)
+        tx, ty = float(fp[:, 0].mean()), float(fp[:, 1].mean())
+        tr = float(np.hypot(fp[:, 0] - tx, fp[:, 1] - ty).max()) + _CLEAR
         for o in others:
+            if math.hypot(o.x - tx, o.y - ty) > tr + _reach(o):
+                continue
             cs = o.cube_centres()
             for i in range(len(o.cells)):
                 top = cs[i, 2] + o.cube / 2.0

@@ -1,6 +1,8 @@
 """The physical half of the cell: contact, snaps, topples, errors, determinism, cell files, scoring."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -308,3 +310,26 @@ def test_the_hand_solids_are_remembered_only_for_the_same_hand_pose_jaw_and_edge
     edge.lower()
     w.advance(1.0)
     assert _as_tuples(w._hand_solids()) == fresh()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_tips_clearance_skips_only_parts_clear_of_the_tip(seed, monkeypatch):
+    """The bounding-circle skip in the descent's clearance changes no answer: the same as looking at every cube."""
+    import sim.settle
+
+    c = build(default_cell(), seed, cameras=False)
+    w = c.world
+    rng = np.random.default_rng(seed)
+    names = sorted(w.parts)
+    got, want = [], []
+    for k in range(60):
+        p = w.parts[names[k % len(names)]]
+        x, y = p.x + rng.uniform(-70, 70), p.y + rng.uniform(-70, 70)
+        w.hand_pose = Transform.xyz_rz(x, y, rng.uniform(5.0, 120.0), rng.uniform(-180, 180))
+        w._targets = None
+        got.append(w.vertical_clearance())
+        with monkeypatch.context() as m:
+            m.setattr(sim.settle, "_reach", lambda part: math.inf)     # nothing ruled out: every cube looked at
+            want.append(w.vertical_clearance())
+    assert got == want
+    assert any(math.isfinite(g) and g < 100.0 for g in got)
