@@ -183,11 +183,22 @@ def child(plan: str, seeds: list[int], cell: str | None, repeat: int, pixels: bo
 
 
 def against(rev: str, files: list[str] | None, plan: str, seeds: list[int], cell: str | None, repeat: int,
-            tmp: str, pixels: bool = False) -> None:
-    """Each seed in two child processes, alternately on the reference tree and on this one; the ratios."""
+            tmp: str, pixels: bool = False, frozen: bool = False) -> None:
+    """Each seed in two child processes, alternately on the reference tree and on this one; the ratios.
+
+    With *frozen* the new side runs on a copy of ``sim/`` and ``somass/`` taken
+    now, so that others' commits during a long measurement reach neither side.
+    """
+    import shutil
+
     ref_dir = os.path.join(tmp, "reference")
     os.makedirs(ref_dir)
     taken = reference_tree(rev, files, ref_dir)
+    new_dir = str(ROOT)
+    if frozen:
+        new_dir = os.path.join(tmp, "new")
+        for package in ("sim", "somass"):
+            shutil.copytree(ROOT / package, os.path.join(new_dir, package), ignore=shutil.ignore_patterns("__pycache__"))
     print(f"reference: sim/ and somass/ with {', '.join(taken) or 'nothing'} as at {rev}")
     base = [sys.executable, __file__, "--child", "--plan", plan, "--repeat", str(repeat)] + \
         (["--cell", cell] if cell else []) + (["--pixels"] if pixels else [])
@@ -196,9 +207,11 @@ def against(rev: str, files: list[str] | None, plan: str, seeds: list[int], cell
         env = dict(os.environ)
         if which == "reference":
             env["PYTHONPATH"] = ref_dir + os.pathsep + env.get("PYTHONPATH", "")
+        elif frozen:
+            env["PYTHONPATH"] = new_dir + os.pathsep + env.get("PYTHONPATH", "")
         out = subprocess.run(base + ["--seeds", str(seed)], env=env, check=True, capture_output=True, text=True)
         row = json.loads(out.stdout.strip().splitlines()[-1])
-        want = ref_dir if which == "reference" else str(ROOT)
+        want = ref_dir if which == "reference" else new_dir
         for package in ("sim", "somass"):
             if not row[f"{package}_package"].startswith(want):
                 raise SystemExit(f"the {which} child imported {package} from {row[package + '_package']}, not {want}")
@@ -243,6 +256,8 @@ def main() -> None:
     ap.add_argument("--files", help="with --against: comma-separated sim/ files to take from REV (FILE@REV2: from REV2)")
     ap.add_argument("--pixels", action="store_true",
                     help="the digest includes a CRC of every frame rendered (slower; for same-bits checks)")
+    ap.add_argument("--frozen", action="store_true",
+                    help="with --against: the new side runs on a copy of sim/ and somass/ taken at the start")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--plan", help=argparse.SUPPRESS)
     a = ap.parse_args()
@@ -254,7 +269,7 @@ def main() -> None:
         plan = plan_chair(tmp)
         if a.against:
             files = [f.strip() for f in a.files.split(",") if f.strip()] if a.files else None
-            against(a.against, files, plan, seeds, a.cell, a.repeat, tmp, a.pixels)
+            against(a.against, files, plan, seeds, a.cell, a.repeat, tmp, a.pixels, a.frozen)
             return
         warm_up(plan, a.cell)
         prof = cProfile.Profile() if a.profile else None
