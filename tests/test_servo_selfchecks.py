@@ -114,3 +114,74 @@ def test_the_ell_seen_low_and_off_head_on_is_reached_square():
     x, y, yaw = truth(sc, "b2")
     assert abs((yaw - r.yaw + 45.0) % 90.0 - 45.0) < 3.0, (r, (x, y, yaw))
     assert math.hypot(x - r.x, y - r.y) < 2.0
+
+
+class _JumpyReading:
+    """A hand whose fingertip line the camera reads with a jump at parallel, standing in for the cell.
+
+    What the reach cell does at 28-40° down with the fingertips ~45 px apart (diagnosis seeds 503, 511 of
+    the reach chair): the tip centroids move in pixel steps as the tips turn, so a 0.5° turn near parallel
+    flips the reading from about +0.9° to -0.9°.  Here the reading is the true misalignment pushed *jump*
+    degrees away from zero, so no reading ever falls within the tolerance when the jump exceeds it.  It is
+    the reading's model only (the ctx accessors rotate-to-parallel uses: hand, gripper, carried camera, and
+    the two modules it calls); the truth is ``angle``, the fingertip line's true angle to the edge.
+    """
+
+    def __init__(self, angle: float, jump: float):
+        self.angle, self.jump, self.turns = angle, jump, 0
+
+    def tips(self):
+        from types import SimpleNamespace
+
+        from somass.modules.single.views import Tips
+        a = math.radians(self.angle + math.copysign(self.jump, self.angle))
+        return Tips(SimpleNamespace(centroid=(0.0, 0.0)), SimpleNamespace(centroid=(45.0 * math.cos(a), 45.0 * math.sin(a))))
+
+    def hand(self):
+        return self
+
+    def wait(self):
+        pass
+
+    def gripper(self):
+        return None
+
+    def carried_camera(self):
+        return None, None
+
+    def call(self, name, *args):
+        if name == "hand-rotate":
+            self.angle += args[0]        # the fingertip line turns with the hand, anticlockwise for +
+            self.turns += 1
+            return None
+        if name == "camera-track-tips":
+            return self.tips()
+        raise AssertionError(f"unexpected call {name}")
+
+
+@pytest.mark.parametrize("start, jump", [(5.0, 0.0), (5.0, 1.5), (-12.0, 3.0), (20.0, 2.0), (3.0, 3.0), (-40.0, 1.0)])
+def test_rotate_to_parallel_brackets_a_reading_that_jumps_at_parallel(start, jump):
+    """Readings of opposite sign bracket the parallel; the hand turns inside the bracket and, once it is
+    narrower than the tolerance, to its middle: parallel to within half the tolerance, in the turns allowed,
+    where a damped step on the readings alone hunted until the turns ran out (a 3° jump: 'not parallel')."""
+    from somass.modules.single.servoing import MAX_ROTATIONS, PARALLEL_TOL, hand_rotate_to_parallel
+    from somass.modules.single.views import ImageEdge
+
+    cell = _JumpyReading(start, jump)
+    servo = Servo(cell.tips(), T=np.eye(2))
+    hand_rotate_to_parallel(cell, ImageEdge((0.0, 0.0), (45.0, 0.0)), servo)
+    assert abs(cell.angle) < (PARALLEL_TOL if jump == 0.0 else PARALLEL_TOL / 2.0), cell.angle
+    assert cell.turns <= MAX_ROTATIONS + 1
+
+
+def test_rotate_to_parallel_fails_by_name_when_the_readings_never_bracket():
+    """A fingertip line the hand's turns do not move (the track on something else) is a named failure."""
+    from somass.modules.single.servoing import hand_rotate_to_parallel
+    from somass.modules.single.views import ImageEdge
+
+    cell = _JumpyReading(6.0, 0.0)
+    cell.call = lambda name, *args: cell.tips() if name == "camera-track-tips" else None   # turns do nothing
+    servo = Servo(cell.tips(), T=np.eye(2))
+    with pytest.raises(ModuleFailure) as exc:
+        hand_rotate_to_parallel(cell, ImageEdge((0.0, 0.0), (45.0, 0.0)), servo)
+    assert exc.value.module == "hand-rotate-to-parallel"

@@ -37,6 +37,8 @@ MAX_TURN = 65.0         #: degrees: a larger total turn means the part is turned
 MAX_ROTATION = 15.0     #: degrees: the largest single turn
 ROTATE_DAMPING = 0.8    #: the share of the measured misalignment each turn corrects
 MAX_ROTATIONS = 8       #: hand-rotate-to-parallel gives up after this many turns
+#: the share of a bracket's width either end that the next turn keeps out of (so a turn narrows it by a quarter)
+BRACKET_KEEP = 0.25
 
 
 def probe_along(ctx, servo: Servo, m: np.ndarray) -> None:
@@ -120,37 +122,87 @@ def hand_move_above(ctx, dest, servo: Servo) -> int:
     returns="the rotation made in all (degrees)",
 )
 def hand_rotate_to_parallel(ctx, edge: ImageEdge, servo: Servo) -> float:
+    """Why the turns are bracketed: the misalignment is read from two fingertip centroids, which move in
+    pixel steps as the tips turn, so near parallel a reading jumps by two or three times the turn made (a
+    0.5° turn flipping the reading from +0.9° to -0.9°, diagnosis seeds 503 and 511 of the reach chair on the
+    reach cell).  A damped step with one gain then hunts round the tolerance until its turns run out.  Once
+    two readings of opposite sign have been seen, the parallel lies between the two turns that gave them
+    (the misalignment falls as the hand turns towards the edge): the next turn goes inside that bracket,
+    and when the bracket is narrower than the tolerance the hand turns to its middle, parallel to within
+    what the camera resolves (§4.4.2's loop, figure 7-3, made to converge on a step-like reading).
+    """
     hand, _, _, _ = rig(ctx)
     e = sv.plane_direction(servo.T, edge.vector)
     total = 0.0
     gain = 1.0                 # measured turn per commanded degree: T is affine-accurate only, angles are not
     last = None
+    above: tuple[float, float] | None = None    # (total, reading): the furthest turn read as short of parallel
+    below: tuple[float, float] | None = None    # the least turn read as past it
+    readings = []
     for _ in range(MAX_ROTATIONS):
-        t = sv.plane_direction(servo.T, servo.tips.vector)
-        dr = sv.line_angle(t, e)
+        dr = _misalignment(servo, e)
+        readings.append(round(dr, 1))
         if last is not None and abs(last[1]) > MIN_GAUGED_TURN:
             seen = last[0] - dr                       # how much the measured misalignment fell
             gain = min(MAX_GAIN, max(MIN_GAIN, seen / last[1])) if seen * last[1] > 0 else gain
         if abs(dr) < PARALLEL_TOL:
             return total
-        dr_cmd = dr / gain
+        if dr > 0 and (above is None or total > above[0]):
+            above = (total, dr)
+        elif dr < 0 and (below is None or total < below[0]):
+            below = (total, dr)
         if abs(total + dr) > MAX_TURN:
             raise ModuleFailure("hand-rotate-to-parallel", f"the edge is {total + dr:.0f}° from the fingertips: "
                                                            "the part is turned further than ±45° or the edge is wrong")
-        cmd = max(-MAX_ROTATION, min(MAX_ROTATION, ROTATE_DAMPING * dr_cmd))   # damped: the tip centroids jitter by a pixel as the tips turn
+        if above is not None and below is not None and abs(below[0] - above[0]) < PARALLEL_TOL:
+            return _turn_to(ctx, hand, servo, total, 0.5 * (above[0] + below[0]))
+        # damped: the tip centroids jitter by a pixel as the tips turn
+        goal = total + max(-MAX_ROTATION, min(MAX_ROTATION, ROTATE_DAMPING * dr / gain))
+        if above is not None and below is not None and above[0] < below[0]:
+            goal = _inside(above, below)
+        cmd = goal - total
         last = (dr, cmd)
         ctx.call("hand-rotate", cmd)
-        tips = ctx.call("camera-track-tips", servo.tips, servo.threshold)
-        if tips is None:
-            hand.wait()
-            servo.recoveries += 1
-            servo.tips = ctx.call("find-hand")
-            settle_tips(ctx, servo)
-            tips = servo.tips
-        servo.tips = tips
-        servo.rotations += 1
+        _track_turn(ctx, hand, servo)
         total += cmd
-    t = sv.plane_direction(servo.T, servo.tips.vector)
-    if abs(sv.line_angle(t, e)) < PARALLEL_LAST_TOL:
+    dr = _misalignment(servo, e)
+    if abs(dr) < PARALLEL_LAST_TOL:
         return total
-    raise ModuleFailure("hand-rotate-to-parallel", f"not parallel to the edge after {MAX_ROTATIONS} rotations")
+    if above is not None and below is not None and abs(below[0] - above[0]) < PARALLEL_LAST_TOL:
+        return _turn_to(ctx, hand, servo, total, 0.5 * (above[0] + below[0]))
+    raise ModuleFailure("hand-rotate-to-parallel", f"not parallel to the edge after {MAX_ROTATIONS} rotations "
+                                                   f"(read {readings + [round(dr, 1)]}°)")
+
+
+def _misalignment(servo: Servo, e: np.ndarray) -> float:
+    """The angle (degrees) from the fingertip line to the edge, both mapped into the approach plane by T."""
+    return sv.line_angle(sv.plane_direction(servo.T, servo.tips.vector), e)
+
+
+def _inside(above: tuple[float, float], below: tuple[float, float]) -> float:
+    """The next turn's goal inside the bracket [above, below]: where the readings' line crosses zero, kept
+    in the bracket's middle half so that every turn narrows it by a quarter at least."""
+    (a, da), (b, db) = above, below
+    cross = a + (b - a) * da / (da - db)
+    lo, hi = a + BRACKET_KEEP * (b - a), b - BRACKET_KEEP * (b - a)
+    return min(hi, max(lo, cross))
+
+
+def _turn_to(ctx, hand, servo: Servo, total: float, goal: float) -> float:
+    """Turn the hand from *total* to *goal* (degrees turned in all), tracking the tips; returns *goal*."""
+    ctx.call("hand-rotate", goal - total)
+    _track_turn(ctx, hand, servo)
+    return goal
+
+
+def _track_turn(ctx, hand, servo: Servo) -> None:
+    """Follow the fingertips through a turn; a lost track is found again (hand-move-track-improve's way)."""
+    tips = ctx.call("camera-track-tips", servo.tips, servo.threshold)
+    if tips is None:
+        hand.wait()
+        servo.recoveries += 1
+        servo.tips = ctx.call("find-hand")
+        settle_tips(ctx, servo)
+        tips = servo.tips
+    servo.tips = tips
+    servo.rotations += 1
