@@ -141,7 +141,8 @@ class ActiveTrial:
 def run_measures(sc: SimCell) -> Callable[[], dict[str, float | None]] | None:
     """On a cell with both blocks and the moving stereo head (chapter 6's), record every release and visual stop
     of a held block and return the reader of the gaps (mm, None if there was none): the last release's, and the
-    last stop's before it (None when mate-blocks did not stop the hand by sight: the block below stopped the
+    last stop's before it, and once released the stack's offset and yaw (the higher block over the lower,
+    whichever the run picked: the plan's target names one order) (None when mate-blocks did not stop the hand by sight: the block below stopped the
     force-limited descent first); on any other cell install nothing and return None."""
     if not all(n in sc.world.parts for n in BLOCKS) or "adept" not in sc.devices.heads:
         return None
@@ -150,8 +151,13 @@ def run_measures(sc: SimCell) -> Callable[[], dict[str, float | None]] | None:
     def gaps() -> dict[str, float | None]:
         rel, st = releases(), stops()
         # + 0.0: a gap of -0.0004 mm is printed 0.00, not -0.00
-        return {"gap_before_release_mm": round(rel[-1].gap, 3) + 0.0 if rel else None,
-                "gap_at_visual_stop_mm": round(st[-1].gap, 3) + 0.0 if rel and st else None}
+        out = {"gap_before_release_mm": round(rel[-1].gap, 3) + 0.0 if rel else None,
+               "gap_at_visual_stop_mm": round(st[-1].gap, 3) + 0.0 if rel and st else None,
+               "stack_offset_mm": None, "stack_yaw_deg": None}
+        if rel and sc.world.held is None:   # released: the higher block over the lower, whichever was picked
+            s = stack_score(sc.world, sc.spec.cube)
+            out.update(stack_offset_mm=round(s.offset, 3) + 0.0, stack_yaw_deg=round(s.yaw, 3) + 0.0)
+        return out
     return gaps
 
 

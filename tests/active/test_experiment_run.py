@@ -58,7 +58,8 @@ def test_only_the_active_cell_gets_head_views_and_gap_measures():
     active = build(CELL, 3)
     assert head_views(active) is not None
     gaps = run_measures(active)
-    assert gaps is not None and gaps() == {"gap_before_release_mm": None, "gap_at_visual_stop_mm": None}
+    assert gaps is not None and gaps() == {"gap_before_release_mm": None, "gap_at_visual_stop_mm": None,
+                                           "stack_offset_mm": None, "stack_yaw_deg": None}
     other = build("plans/cells/stereo.toml", 3)
     assert head_views(other) is None and run_measures(other) is None
 
@@ -67,9 +68,9 @@ def test_the_html_report_shows_the_gaps():
     rep = {"plan": "stack-two-blocks.txt", "seed": 3, "sim_time_s": 1.0, "wall_time_s": 1.0, "lines_executed": 9,
            "error": None, "events": [], "verified": True, "reasons": [],
            "parts": {"b1": {"cells": [[0, 0, 1]], "in_place": True, "position_error_mm": 1.1, "yaw_error_deg": 0.5}},
-           "measures": {"gap_before_release_mm": 0.0, "gap_at_visual_stop_mm": 1.234}}
+           "measures": {"gap_before_release_mm": 0.0, "gap_at_visual_stop_mm": 1.234, "stack_yaw_deg": 0.5}}
     html = render(rep, [], [], "somass run stack-two-blocks --seed 3 --report r.html")
     assert "Measured from the truth" in html and "gap before release" in html
-    assert "gap at the visual stop" in html and "1.23" in html
+    assert "gap at the visual stop" in html and "1.23 mm" in html and "0.50°" in html
     del rep["measures"]
     assert "Measured from the truth" not in render(rep, [], [], "somass run")
