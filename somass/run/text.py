@@ -37,14 +37,24 @@ def part_table(rep: RunReport) -> list[str]:
 
 
 #: how a run's truth measures are named for the user (somass.run.report.RunReport.measures)
-MEASURES = {"gap_before_release_mm": "gap before release", "gap_at_visual_stop_mm": "gap at the visual stop"}
+MEASURES = {"gap_before_release_mm": "gap before release", "gap_at_visual_stop_mm": "gap at the visual stop",
+            "stack_offset_mm": "top block's offset over the bottom one", "stack_yaw_deg": "its yaw from it"}
+
+
+def measure_value(key: str, v: float | None) -> str:
+    """A measure with its unit (the key's suffix: ``_mm``, ``_deg``)."""
+    if v is None:
+        return "none"
+    return f"{v:.2f}°" if key.endswith("_deg") else f"{v:.2f} mm"
 
 
 def measure_lines(rep: RunReport) -> list[str]:
     """The truth measured beyond the score, one line (chapter 6: the gaps before release, §6.9)."""
     if not rep.measures:
         return []
-    parts = [f"{MEASURES.get(k, k)} " + (f"{v:.2f} mm" if v is not None else "none") for k, v in rep.measures]
+    order = {k: i for i, k in enumerate(MEASURES)}
+    parts = [f"{MEASURES.get(k, k)} {measure_value(k, v)}"
+             for k, v in sorted(rep.measures, key=lambda kv: order.get(kv[0], len(order)))]
     # the visual stop is none when the block below stopped the descent before the gap was seen closed
     return ["measured (truth): " + ", ".join(parts)]
 
