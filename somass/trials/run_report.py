@@ -155,11 +155,13 @@ def render(rep: dict, trace: Sequence[dict], frames: Sequence[Keyframe], command
     else:
         body.append("<p>No target figure: nothing to score.</p>")
     if rep.get("measures"):   # chapter 6's cell: the gaps before release (§6.9), from the truth
-        from somass.run.text import MEASURES
+        from somass.run.text import MEASURES, measure_value
 
+        order = {k: i for i, k in enumerate(MEASURES)}
         body.append("<h2>Measured from the truth</h2>")
-        body.append(table(("measure", "mm"), [(MEASURES.get(k, k), "none" if v is None else f"{v:.2f}")
-                                               for k, v in sorted(rep["measures"].items())], cls="measures", num=(1,)))
+        body.append(table(("measure", "value"), [(MEASURES.get(k, k), measure_value(k, v)) for k, v in
+                                                  sorted(rep["measures"].items(), key=lambda kv: order.get(kv[0], 99))],
+                          cls="measures", num=(1,)))
     body.append("<h2>Timeline</h2>")
     if trace:
         body.append(_timeline_plot(trace))
