@@ -156,12 +156,12 @@ def shape(top, bottom) -> Shape:
                  (x0, int(top), x1 - x0, int(bottom - top)), poly, (1.0, 1.0, 0.0))
 
 
-def setup(gap_mm: float, skew: float = 0.0):
+def setup(gap_mm: float, skew: float = 0.0, j_scale: float = 1.0):
     w = FakeWorld(gap_mm, skew)
     arm, cam = FakeArm(w), FakeCamera(w)
     cell = Cell(FakeClock(w), arm, Gripper(), cameras={"left": cam, "right": cam}, name="fake")
     full = np.zeros((4, 3))
-    full[3, 2] = full[2, 2] = -PX_PER_MM            # m3 up moves the image up, PX_PER_MM pixels per mm
+    full[3, 2] = full[2, 2] = -PX_PER_MM * j_scale  # m3 up moves the image up, PX_PER_MM pixels per mm
     cal = Calibration(full[:3], full, np.eye(3), np.zeros((3, 4)), 1.0)
     held = shape(100.0, TABLE_TOP - gap_mm * PX_PER_MM)
     table = shape(TABLE_TOP, 360.0)
@@ -181,6 +181,17 @@ def test_it_stops_within_its_threshold_at_3_mm_per_s(gap_mm, threshold):
     assert not FakeArm(w).moving and cam.windows > 5
     assert servo.mate_time == pytest.approx((gap_mm - w.gap) / 3.0, rel=0.1)
     assert servo.mate_frames == cam.windows
+
+
+@pytest.mark.parametrize("j_scale", [0.5, 0.7, 1.4])
+def test_it_stops_by_sight_with_js_vertical_column_off(j_scale):
+    """J's vertical column 30-50 % off (its pixels per unit of m3): the rate the gap closes at is taken from
+    the gap as read, so the looks stay close enough, and the closed gap is still taken for the gap; the hand
+    is stopped by sight, not by the block below (diagnosis seeds 205-209, the last looks reading 6 px)."""
+    w, cam, ctx, servo = setup(18.0, j_scale=j_scale)
+    seen = ctx.call("mate-blocks", servo, 1.0)
+    assert 0.0 < seen < 1.0
+    assert 0.0 < w.gap * PX_PER_MM < 1.5
 
 
 def test_a_descent_stopped_by_the_block_below_is_a_mating():

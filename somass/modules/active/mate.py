@@ -44,12 +44,17 @@ OVERSHOOT = 1.5
 #: (pixels, or this share of the first gap, whichever is more): the prediction is J's, good to some 20 %.
 TRACK_PX = 6.0
 TRACK_SHARE = 0.25
+RATE_ERROR = 0.25       #: the share a seen rate may be off by (the hand's acceleration, the reading's noise)
+MIN_RATE_PX = 3.0       #: pixels: the gap closed by this much since the first window read gives its rate
 CONTACT = 0.5           #: m3 units: a descent that stopped this far short of where it was sent met the block below
 MAX_FRAMES = 20000      #: window grabs before the module gives up
 #: While the gap is wide the next look can wait: until the hand, at the slow speed, has closed this share of
 #: the gap seen (in the image, through J's vertical column); near the threshold every window is looked at.
 #: Looking at 400 Hz all the way down would cost minutes of computing for nothing.
 LOOK_AHEAD = 0.3
+#: The same before the rate has been seen (J's rate may be half the true one: a 0.3 look-ahead then
+#: overshoots the gap in one sleep)
+FIRST_LOOK_AHEAD = 0.1
 
 
 @behaviour(
@@ -98,6 +103,8 @@ def mate_blocks(ctx, servo: BlockServo, gap=GAP_PX) -> float:
         ctx.log(f"mate-blocks: gap {first:.1f} px at the start, down {depth:.1f} m3 units at {SLOW:g} mm/s")
         anchor, anchor_t = first, t0                      # the last gap seen, and when
         g: float | None = None
+        ref: tuple[float, float] | None = None            # the first gap read in the window, and when
+        measured = False
         for _ in range(MAX_FRAMES):
             # the gap expected now: the last one seen less what the hand has come down since
             expect = max(0.0, anchor - rate * (ctx.cell.clock.now - anchor_t))
@@ -107,17 +114,31 @@ def mate_blocks(ctx, servo: BlockServo, gap=GAP_PX) -> float:
             img = cam.grab(window=win, colour=True)
             servo.window_frames += 1
             g = gap_band(img)
-            if g is not None and abs(g - expect) > max(TRACK_PX, TRACK_SHARE * first):
+            # the closure predicted since the last gap read is as good as the rate: J's (up to some 2× off)
+            # until the gap has been seen closing, then the one seen
+            tol = max(TRACK_PX, TRACK_SHARE * first) + (RATE_ERROR if measured else 1.0) * (anchor - expect)
+            if g is not None and abs(g - expect) > tol:
+                ctx.log(f"mate-blocks: {g:.1f} px read, {expect:.1f} expected: not the gap")
                 g = None          # not the gap the descent has been closing (the window is off it)
             if g is not None:
                 anchor, anchor_t = g, ctx.cell.clock.now
+                # the rate the gap closes at, as seen: J's vertical column is good to some 20 %, and a rate
+                # too low keeps the looks far apart and the expectation high (a closed gap then is "not the
+                # gap": diagnosis seeds 205-209 stopped by contact, the last looks reading 6 px)
+                # (from the first gap read in the window: the frame's strip reads the gap its own way)
+                if ref is None:
+                    ref = (g, anchor_t)
+                elif ref[0] - g >= MIN_RATE_PX and anchor_t > ref[1]:
+                    rate = (ref[0] - g) / (anchor_t - ref[1])
+                    measured = True
                 if g < e:
                     ctx.call("hand-stop")
                     ctx.log(f"mate-blocks: the gap is {g:.2f} px: stopped")
                     return g
             ahead = g if g is not None else expect
             if ahead > 2.0 * e:
-                ctx.cell.clock.sleep(LOOK_AHEAD * (ahead - e) / rate)
+                share = LOOK_AHEAD if measured else FIRST_LOOK_AHEAD
+                ctx.cell.clock.sleep(share * (ahead - e) / rate)
             if not motors.moving:     # stopped by what is below (the force-limited z), or at its goal
                 if motors.motors()[2] > goal + CONTACT:
                     ctx.log(f"mate-blocks: stopped by contact {motors.motors()[2] - goal:.1f} units short")
