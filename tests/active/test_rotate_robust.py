@@ -7,17 +7,23 @@ misalignment now, and the module turns by their median.
 
 * the median itself, as a table;
 * on drawn frames, a look in three misread by 18°: the module still ends parallel;
+* a steep edge at the held block's lowest corner (a vertical edge leaning in perspective) not read as a
+  bottom edge when the block's k is known from an earlier look;
 * on the cell (seed 203), the condition (every look off the truth by more than the tolerance) checked, and
   the yaw afterwards within the scoring's tolerance.
 """
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 
 import somass.modules.active.rotate_block as rb
 from somass.modules.active.design import CAMERAS
 from somass.modules.active.rotate_block import (PARALLEL_TOL, _wrap90, hand_with_block_rotate_to_parallel,
                                                 robust_misalignment)
+from somass.modules.active.seeing import Shape
 from somass.modules.active.state import BlockServo
 
 from .test_align_recovery import TurningCube, above_the_blocks, yaw_between
@@ -86,3 +92,34 @@ def test_on_the_cell_a_wild_look_is_outvoted(monkeypatch):
     ctx.call("align-blocks")
     assert errors and min(errors) > PARALLEL_TOL             # the condition: no look tells parallel to 1.5°
     assert yaw_between(w) < 10.0                              # sim.score.STACK_YAW_TOL
+
+
+def face_on_with_a_leaning_vertical(level=(60.0, -3.0), vertical=(22.0, -62.0), low=(200.0, 150.0)) -> Shape:
+    """A held block seen nearly face on: from its lowest corner its level bottom edge and, where a second bottom
+    edge would be, its vertical edge leaning 20° in perspective (diagnosis seeds 203, 240)."""
+    a = np.array(low)
+    p1, pv = a + np.array(level), a + np.array(vertical)
+    poly = np.array([a, p1, p1 + np.array(vertical), pv])
+    cx, cy = poly.mean(axis=0)
+    return Shape((float(cx), float(cy)), 1000.0, (0, 0, 1, 1), poly, (1.0, 1.0, 0.0))
+
+
+@pytest.mark.parametrize("table_yaw", [25.0, 40.0])
+def test_a_steep_edge_at_the_held_blocks_corner_is_not_taken_for_a_bottom_edge(table_yaw):
+    """With the k the held block showed before (0.6), its level edge alone reads it; taking the leaning vertical
+    for a bottom edge (chapter 6's first reading, _yaws) reads it several degrees off (the condition)."""
+    held, table = face_on_with_a_leaning_vertical(), cube_bottom(table_yaw, 0.8, at=(200.0, 350.0))
+    yt, _ = rb.rectified_yaw(table)
+    want = yt - math.degrees(math.atan2(3.0 / 0.6, 60.0))
+    assert abs(_wrap90(rb._yaws(held, table)[0] - want)) > 3.0              # the condition
+    d, _ = rb.loop_yaws(held, table, None, [0.6])
+    assert _wrap90(d - want) == pytest.approx(0.0, abs=0.2)
+
+
+def test_with_no_k_from_anywhere_the_steep_edge_is_read_after_all():
+    held, table = face_on_with_a_leaning_vertical(), cube_bottom(2.0, 0.8, at=(200.0, 350.0))   # table: one edge
+    with pytest.raises(ValueError):
+        rb.rectified_yaw(table)
+    ks: list[float] = []
+    d, _ = rb.loop_yaws(held, table, None, ks)
+    assert len(ks) == 1 and d == pytest.approx(rb._yaws(held, table)[0])

@@ -73,9 +73,17 @@ def foreshortening(e1: np.ndarray, e2: np.ndarray) -> float:
     return (1.0 - math.sqrt(max(0.0, 1.0 - 4.0 * r * r))) / (2.0 * r)
 
 
-def rectified_yaw(shape: Shape, k_default: float | None = None) -> tuple[float, float]:
+def _steepness(line: np.ndarray) -> float:
+    """Degrees (0–90) between the line along *line* and the image x axis."""
+    return math.degrees(math.atan2(abs(float(line[1])), abs(float(line[0]))))
+
+
+def rectified_yaw(shape: Shape, k_default: float | None = None,
+                  steep: float | None = None) -> tuple[float, float]:
     """(yaw modulo 90° in the camera's horizontal frame, k) of a cube from its bottom edges (degrees).
 
+    With *steep*, an edge steeper than *steep* degrees from the image x axis is not taken as a bottom edge
+    when a more level one is seen (it may be a vertical edge leaning in perspective).
     Raises ValueError when the shape shows no usable bottom edge, or one and no *k_default* to rectify it by.
     """
     edges = [e for e in bottom_pair(shape) if float(np.hypot(*(e[1] - e[0]))) >= 2.0 * MIN_EDGE]
@@ -84,6 +92,9 @@ def rectified_yaw(shape: Shape, k_default: float | None = None) -> tuple[float, 
     lines = [_line(e) for e in edges]
     if len(lines) > 1 and _line_angle(lines[0], lines[1]) < SPLIT_EDGE_DEG:
         lines = [lines[0] + lines[1] if float(lines[0] @ lines[1]) > 0 else lines[0] - lines[1]]
+    if steep is not None and len(lines) > 1:
+        level = [ln for ln in lines if _steepness(ln) <= steep]
+        lines = level or lines
     e1 = lines[0]
     e2 = lines[1] if len(lines) > 1 and np.hypot(*lines[1]) >= SHORT_SHARE * np.hypot(*e1) else None
     if e2 is not None:
@@ -127,6 +138,47 @@ def _yaws(held: Shape, table: Shape, k_known: float | None = None) -> tuple[floa
     yt, _ = rectified_yaw(table, k_known)
     yh, _ = rectified_yaw(held, k_known)
     return yt - yh, None
+
+
+#: Degrees from the image x axis.  A held block seen nearly face on shows, at its lowest corner, its level
+#: bottom edge and a vertical edge leaning 19-23° from the image vertical in perspective (diagnosis seeds
+#: 203, 240: 71°, 67°, 71° from x), where its second bottom edge would be; taken as one, it makes k 0.1-0.45
+#: too large and the reading 10-20° off.  The more level bottom edge is never steeper than 45° (k ≤ 1), so a
+#: held-block edge steeper than this is not trusted: the block is read by its level edge and the k it showed
+#: in earlier looks (turning about the vertical changes its yaw, not how it is seen).  Chosen between the
+#: two (45° and the 67° seen), not fitted.
+STEEP_DEG = 60.0
+
+
+def loop_yaws(held: Shape, table: Shape, k_known: float | None,
+              held_ks: list[float]) -> tuple[float, float | None]:
+    """(table yaw − held yaw, a k seen) for one look of the turning loop; *held_ks* gathers the held block's k.
+
+    As :func:`misalignment`'s reading, except that a held-block edge steeper than :data:`STEEP_DEG` is not
+    a bottom edge, and a held block that shows one edge is rectified by the median of the k it showed before
+    (the table block's k only when it has shown none: it is seen from higher, some 0.3 larger on seed 203);
+    with no k from anywhere, the steep edge is taken for a bottom edge after all.
+    """
+    try:
+        yh, kh = rectified_yaw(held, None, STEEP_DEG)
+        held_ks.append(kh)
+    except ValueError:
+        yh, kh = None, None
+    try:
+        yt, kt = rectified_yaw(table)
+    except ValueError:
+        yt, kt = None, None
+    k_h = float(np.median(held_ks)) if held_ks else None
+    if yh is None:
+        k = k_h if k_h is not None else (kt if kt is not None else k_known)
+        if k is None:           # nothing else to rectify by: the steep edge is taken as a bottom edge after all
+            yh, kh = rectified_yaw(held)
+            held_ks.append(kh)
+        else:
+            yh, _ = rectified_yaw(held, k, STEEP_DEG)
+    if yt is None:
+        yt, _ = rectified_yaw(table, kh if kh is not None else (k_h if k_h is not None else k_known))
+    return yt - yh, kt if kt is not None else kh
 
 
 def robust_misalignment(looks, turned: float, sense: float) -> float:
@@ -191,19 +243,25 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
             servo = ctx.call("track-blocks", servo, None)
             cam = _clearest(servo)
     sense = 1.0           # image yaw per wrist degree: learnt from the first turn
-    d = est = 0.0
     k_known: float | None = None
+    held_ks: list[float] = []
+
+    def read() -> float:
+        nonlocal k_known
+        try:
+            d, k = loop_yaws(servo.held[cam].shape, servo.table[cam].shape, k_known, held_ks)
+        except ValueError as exc:
+            raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
+        k_known = k if k is not None else k_known
+        return _wrap90(d)
+
+    d = read()
+    est = 0.0
     last: float | None = None
     gain = 1.0
     looks: list[tuple[float, float]] = []     # (reading, wrist turned in this loop when it was read)
     turned = 0.0
     for turn in range(MAX_TURNS + 1):
-        try:
-            d, k = _yaws(servo.held[cam].shape, servo.table[cam].shape, k_known)
-            d = _wrap90(d)
-            k_known = k if k is not None else k_known
-        except ValueError as exc:
-            raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
         looks.append((d, turned))
         est = robust_misalignment(looks, turned, sense)
         if abs(est) < PARALLEL_TOL and abs(d) < SETTLED_DEG:
@@ -224,12 +282,9 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
         total += a
         turned += a
         servo = ctx.call("track-blocks", servo, None)
+        d_before, d = d, read()
         if turn == 0:
-            try:
-                d_after = misalignment(servo.held[cam].shape, servo.table[cam].shape, k_known)
-            except ValueError as exc:
-                raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
-            seen = _wrap90(d - d_after)
+            seen = _wrap90(d_before - d)
             if abs(seen) < 0.2 * abs(a):
                 raise ModuleFailure("hand-with-block-rotate-to-parallel", f"a turn of {a:.0f}° showed "
                                                                            f"{seen:.1f}° in the {cam} camera")
