@@ -22,7 +22,7 @@ import numpy as np
 
 from somass.modules.stereo.design import FAMILY
 from somass.modules.stereo.devices import motor_arm
-from somass.modules.stereo.three_moves import measure
+from somass.modules.stereo.three_moves import MAX_DOUBLINGS, MIN_SHIFT, measure
 from somass.modules.stereo.views import Calibration, StereoHand
 from somass.registry import ModuleFailure, behaviour, param
 
@@ -32,28 +32,35 @@ STEPS = (2.0, 2.0, 12.0)
 #: The largest condition number of the three unit image motions: beyond it two of the moves look alike in
 #: both cameras (a camera nearly along a motion) and J⁻¹ would amplify a pixel of noise into centimetres.
 MAX_CONDITION = 25.0
+#: px: the fourth move, made when the three are ill-conditioned, shows this much along the worst-seen direction
+#: by the first J (twice a calibration move's least shift, so that a pixel of noise is 5 %, not 50 %)
+WEAK_SHIFT = 2.0 * MIN_SHIFT
 
 
 def jacobian(moves, vectors) -> np.ndarray:
     """J with vectors[k] = J @ moves[k] for the three motor motions *moves* (rows) and image changes *vectors*.
 
-    *vectors* may have more than three components per row (y_R too): J then has as many rows.
+    *vectors* may have more than three components per row (y_R too): J then has as many rows.  With more
+    than three moves (``calibrate``'s fourth, along the direction the three saw worst) J is their least squares.
     """
     dm = np.asarray(moves, dtype=float)
     dp = np.asarray(vectors, dtype=float)
-    if dm.shape != (3, 3) or dp.shape[0] != 3:
-        raise ValueError(f"three moves of three motors and their three image changes are needed, not "
+    if dm.ndim != 2 or dm.shape[1] != 3 or dm.shape[0] < 3 or dp.shape[0] != dm.shape[0]:
+        raise ValueError(f"three (or more) moves of three motors and their image changes are needed, not "
                          f"{dm.shape} and {dp.shape}")
-    return dp.T @ np.linalg.inv(dm.T)
+    if dm.shape[0] == 3:
+        return dp.T @ np.linalg.inv(dm.T)
+    return np.linalg.lstsq(dm, dp, rcond=None)[0].T      # more moves than motors: least squares
 
 
 def calibration_moves(cal) -> int:
-    """The motor moves ``calibrate`` made for *cal*: one per axis, and one more for each doubling."""
-    return sum(1 + round(math.log2(max(abs(float(cal.moves[k, k])) / STEPS[k], 1.0))) for k in range(3))
+    """The motor moves ``calibrate`` made for *cal*: one per axis, one more for each doubling, and the fourth."""
+    return (sum(1 + round(math.log2(max(abs(float(cal.moves[k, k])) / STEPS[k], 1.0))) for k in range(3))
+            + max(0, len(cal.moves) - 3))
 
 
 def condition(vectors) -> float:
-    """The condition number of the three image motions (p components), each scaled to unit length."""
+    """The condition number of the image motions (p components, three or more), each scaled to unit length."""
     v = np.asarray(vectors, dtype=float)[:, :3]
     n = np.linalg.norm(v, axis=1)
     if np.any(n < 1e-9):
@@ -118,6 +125,36 @@ def calibrate(ctx, hand: StereoHand):
         seen.append(ctx.call("locate-hand-stereo", seen[-1], None))
         return seen[-1].image
 
-    m = measure("calibrate", hand.image, STEPS, lambda dm: ctx.call("hand-move-motors", *dm), look)
-    return estimate(m.moves, m.vectors), seen[-1]
+    def move(dm):
+        ctx.call("hand-move-motors", *dm)
+
+    m = measure("calibrate", hand.image, STEPS, move, look)
+    if condition(m.vectors) <= MAX_CONDITION:
+        return estimate(m.moves, m.vectors), seen[-1]
+    # Two of the three motions look alike (diagnosis seed 100: m1 and m2 both along the images' x, what tells
+    # them apart a few pixels of disparity).  Rather than give up or trust a J that amplifies a pixel into
+    # centimetres, move once more along the image direction the three saw worst, far enough to show it.
+    dm = weakest_move(m.moves, m.vectors)
+    move(dm)
+    before = seen[-1].image
+    moves, vectors = np.vstack([m.moves, dm]), np.vstack([m.vectors, look(dm) - before])
+    first = condition(m.vectors)
+    c = condition(vectors)
+    if not np.isfinite(c) or c > MAX_CONDITION:
+        raise ModuleFailure("calibrate", f"J is ill-conditioned (condition {first:.1f} > {MAX_CONDITION:g}, and "
+                                         f"{c:.1f} after a fourth move along the direction the three saw worst): "
+                                         "two of the moves look alike in both cameras")
+    return estimate(moves, vectors), seen[-1]
+
+
+def weakest_move(moves, vectors) -> np.ndarray:
+    """The motor move whose image, by the J the moves give, is :data:`WEAK_SHIFT` px along the direction of p
+    the unit image motions span worst (their smallest singular vector), each motor within ``MAX_DOUBLINGS``
+    doublings of its step."""
+    v = np.asarray(vectors, dtype=float)[:, :3]
+    unit = (v / np.linalg.norm(v, axis=1)[:, None]).T
+    u = np.linalg.svd(unit)[0][:, -1]
+    dm = np.linalg.solve(jacobian(moves, vectors)[:3], u) * WEAK_SHIFT
+    cap = np.asarray(STEPS, dtype=float) * 2.0 ** MAX_DOUBLINGS
+    return dm * min(1.0, float(np.min(cap / np.maximum(np.abs(dm), 1e-9))))
 

@@ -101,8 +101,8 @@ class Calibration:
 
     J: np.ndarray            #: 3x3, p = J m
     full: np.ndarray         #: 4x3, (x_L, x_R, y_L, y_R) = full m
-    moves: np.ndarray        #: 3x3
-    vectors: np.ndarray      #: 3x4
+    moves: np.ndarray        #: 3x3 (4x3 after calibrate's fourth move)
+    vectors: np.ndarray      #: 3x4 (or 4x4)
     condition: float         #: of the observed image motions, each scaled to unit length
 
     @property
