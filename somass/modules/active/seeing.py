@@ -291,8 +291,8 @@ def gap_band(bgr: np.ndarray) -> float | None:
     """The gap in a small window straddling it, in pixels to a fraction: the dark band's integrated darkness.
 
     Each row's wood-ness is its mean redness (red minus blue, what ``wood_mask`` thresholds) over the
-    window's columns, so the wood's grain averages out; a row's darkness is how far it falls short of the
-    wood's level (the window's 90th percentile row).  The band is the run of dark rows round the darkest one
+    window's columns, so the wood's grain averages out; a row's darkness is how far it falls short of its
+    block's wood level (the median of that block's rows in the window).  The band is the run of dark rows round the darkest one
     between the upper and the lower wood, and its width is the sum of their darkness: an anti-aliased edge
     counts for the share of it that is dark, so the width is good to a fraction of a pixel, where the
     binary mask (closed by 3 × 3 to join the grain) fills a gap of 2 px.  None unless the window has wood at
@@ -303,7 +303,6 @@ def gap_band(bgr: np.ndarray) -> float | None:
     wood = float(np.percentile(r, 90))
     if wood < 2.0 * WOOD_REDNESS:
         return None
-    d = np.clip((wood - r) / wood, 0.0, 1.0)
     is_wood = r > 0.5 * wood
     n = len(r)
     edge = max(2, n // 8)
@@ -311,7 +310,16 @@ def gap_band(bgr: np.ndarray) -> float | None:
         return None
     top = int(np.flatnonzero(is_wood[:edge])[0])
     bottom = n - edge + int(np.flatnonzero(is_wood[-edge:])[-1])
-    k = top + int(np.argmax(d[top:bottom + 1]))
+    k = top + int(np.argmin(r[top:bottom + 1]))
+    # each block's wood its own level (the median of its rows): the two faces are lit differently, and the
+    # dimmer one's rows measured against the brighter one's level counted 0.1-0.2 each (diagnosis seed 205:
+    # 4.8 px read where the blocks were 0.5 mm, 1 px, apart)
+    up, lo = r[top:k][is_wood[top:k]], r[k + 1:bottom + 1][is_wood[k + 1:bottom + 1]]
+    lu = float(np.median(up)) if up.size else wood
+    ll = float(np.median(lo)) if lo.size else wood
+    level = np.where(np.arange(n) < k, lu, ll)
+    level[k] = 0.5 * (lu + ll)
+    d = np.clip((level - r) / level, 0.0, 1.0)
     if d[k] < BAND_DARK:
         return 0.0
     i = j = k
