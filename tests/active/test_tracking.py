@@ -74,14 +74,18 @@ def test_the_axis_of_eccentricity_of_an_elongated_shape(angle):
 
 
 @pytest.mark.parametrize("gap", [0.0, 0.5, 1.0, 2.5, 6.0])
-def test_the_gap_is_read_to_a_fraction_of_a_pixel(gap):
-    """Two wooden bands with a dark gap between them, the gap's edges anti-aliased (drawn 8x finer)."""
+@pytest.mark.parametrize("lower_light", [1.0, 0.82])
+def test_the_gap_is_read_to_a_fraction_of_a_pixel(gap, lower_light):
+    """Two wooden bands with a dark gap between them, the gap's edges anti-aliased (drawn 8x finer); the
+    lower block's face lit as brightly, or 18 % less (diagnosis seed 205's side view: its rows counted as
+    part of the gap against the upper block's level, 4.8 px read for 1)."""
     k = 8
     h = 40 * k
     img = np.full((h, 40 * k, 3), CLOTH, np.uint8)
     top = int(round(15 * k))
+    lower = tuple(int(round(c * lower_light)) for c in WOOD)
     cv2.rectangle(img, (0, 0), (40 * k - 1, top - 1), WOOD, -1)
-    cv2.rectangle(img, (0, top + int(round(gap * k))), (40 * k - 1, h - 1), WOOD, -1)
+    cv2.rectangle(img, (0, top + int(round(gap * k))), (40 * k - 1, h - 1), lower, -1)
     win = cv2.resize(img, (40, 40), interpolation=cv2.INTER_AREA)
     assert gap_band(win) == pytest.approx(gap, abs=0.35)
 
