@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from somass.modules.stereo.design import FAMILY
 from somass.modules.stereo.devices import motor_arm
-from somass.registry import behaviour, param
+from somass.registry import ModuleFailure, behaviour, param
 
 _SECTION = "§5.2, §7.4, appendix A"
 
@@ -20,7 +20,10 @@ _SECTION = "§5.2, §7.4, appendix A"
            coupling="blind", section=_SECTION, family=FAMILY, level="ground")
 def hand_move_motors(ctx, dm1, dm2, dm3):
     arm = motor_arm(ctx, "hand-move-motors")
-    arm.move_motors(float(dm1), float(dm2), float(dm3))
+    try:
+        arm.move_motors(float(dm1), float(dm2), float(dm3))
+    except ValueError as exc:       # the controller refuses a target beyond a joint's range
+        raise ModuleFailure("hand-move-motors", f"the arm refuses the motion: {exc}") from None
     arm.wait()
 
 
