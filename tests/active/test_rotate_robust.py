@@ -123,3 +123,17 @@ def test_with_no_k_from_anywhere_the_steep_edge_is_read_after_all():
     ks: list[float] = []
     d, _ = rb.loop_yaws(held, table, None, ks)
     assert len(ks) == 1 and d == pytest.approx(rb._yaws(held, table)[0])
+
+
+def test_a_table_block_showing_one_edge_is_rectified_by_its_own_k():
+    """Diagnosis seed 305: the table block (k 0.75, seen from higher) showed one edge in some looks; rectified
+    by the held block's k (0.40) they read 16° off.  With the k it showed in earlier looks they agree."""
+    held, table = cube_bottom(30.0, 0.4, at=(200.0, 150.0)), cube_bottom(8.0, 0.75, at=(200.0, 350.0))
+    with pytest.raises(ValueError, match="one bottom edge"):
+        rb.rectified_yaw(table)
+    yh, kh = rb.rectified_yaw(held)
+    want = rb.rectified_yaw(table, 0.75)[0] - yh
+    d_own, _ = rb.loop_yaws(held, table, None, [], [0.75])
+    d_other, _ = rb.loop_yaws(held, table, None, [], [])
+    assert abs(_wrap90(d_other - want)) > 3.0                     # the condition: the held block's k is wrong here
+    assert _wrap90(d_own - want) == pytest.approx(0.0, abs=1e-6)

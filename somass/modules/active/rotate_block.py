@@ -150,34 +150,41 @@ def _yaws(held: Shape, table: Shape, k_known: float | None = None) -> tuple[floa
 STEEP_DEG = 60.0
 
 
-def loop_yaws(held: Shape, table: Shape, k_known: float | None,
-              held_ks: list[float]) -> tuple[float, float | None]:
+def loop_yaws(held: Shape, table: Shape, k_known: float | None, held_ks: list[float],
+              table_ks: list[float] | None = None) -> tuple[float, float | None]:
     """(table yaw − held yaw, a k seen) for one look of the turning loop; *held_ks* gathers the held block's k.
 
     As :func:`misalignment`'s reading, except that a held-block edge steeper than :data:`STEEP_DEG` is not
     a bottom edge, and a held block that shows one edge is rectified by the median of the k it showed before
     (the table block's k only when it has shown none: it is seen from higher, some 0.3 larger on seed 203);
-    with no k from anywhere, the steep edge is taken for a bottom edge after all.
+    with no k from anywhere, the steep edge is taken for a bottom edge after all.  The table block, which does
+    not move, is rectified likewise by the median of the k it showed (*table_ks*), the held block's only when
+    it has shown none (diagnosis seed 305: its one-edge looks read with the held block's k 0.40 instead of
+    its own 0.75 were 16° off, the turns chased them).
     """
     try:
         yh, kh = rectified_yaw(held, None, STEEP_DEG)
         held_ks.append(kh)
     except ValueError:
         yh, kh = None, None
+    table_ks = [] if table_ks is None else table_ks
     try:
         yt, kt = rectified_yaw(table)
+        table_ks.append(kt)
     except ValueError:
         yt, kt = None, None
     k_h = float(np.median(held_ks)) if held_ks else None
+    k_t = float(np.median(table_ks)) if table_ks else None
     if yh is None:
-        k = k_h if k_h is not None else (kt if kt is not None else k_known)
+        k = k_h if k_h is not None else (k_t if k_t is not None else k_known)
         if k is None:           # nothing else to rectify by: the steep edge is taken as a bottom edge after all
             yh, kh = rectified_yaw(held)
             held_ks.append(kh)
         else:
             yh, _ = rectified_yaw(held, k, STEEP_DEG)
     if yt is None:
-        yt, _ = rectified_yaw(table, kh if kh is not None else (k_h if k_h is not None else k_known))
+        k = k_t if k_t is not None else (kh if kh is not None else (k_h if k_h is not None else k_known))
+        yt, _ = rectified_yaw(table, k)
     return yt - yh, kt if kt is not None else kh
 
 
@@ -245,11 +252,12 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     sense = 1.0           # image yaw per wrist degree: learnt from the first turn
     k_known: float | None = None
     held_ks: list[float] = []
+    table_ks: list[float] = []
 
     def read() -> float:
         nonlocal k_known
         try:
-            d, k = loop_yaws(servo.held[cam].shape, servo.table[cam].shape, k_known, held_ks)
+            d, k = loop_yaws(servo.held[cam].shape, servo.table[cam].shape, k_known, held_ks, table_ks)
         except ValueError as exc:
             raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
         k_known = k if k is not None else k_known
