@@ -12,9 +12,10 @@ choice of easy seeds: ``random.Random(SAMPLE_SEED).sample(range(1000), 10)``.
 Slow: twenty whole chairs, 174 s of CPU in all when measured (``/usr/bin/time
 -v pytest tests/test_reach_chair_sample.py``, 2026-12-20), over the ~60 s a
 test should take.  When this file was written the reach cell verified on all
-ten seeds and the default cell on nine: seed 300 fails in reach(b2), find-part
-taking another object for the ell, which the hand hides (issue 12, task A's);
-the test says so until the modules are fixed, rather than leaving the seed out.
+ten seeds and the default cell on nine: seed 300 failed in reach(b2), find-part
+taking another object for the ell (issue 12); since d4bf688 (find-part passes
+over an object lower than the part can lie) all twenty verify (21 passed in
+1900 s wall on the loaded machine, 2026-12-20).
 """
 import random
 from pathlib import Path
