@@ -9,8 +9,8 @@ misalignment now, and the module turns by their median.
 * on drawn frames, a look in three misread by 18°: the module still ends parallel;
 * a steep edge at the held block's lowest corner (a vertical edge leaning in perspective) not read as a
   bottom edge when the block's k is known from an earlier look;
-* on the cell (seed 203), the condition (every look off the truth by more than the tolerance) checked, and
-  the yaw afterwards within the scoring's tolerance.
+* on the cell (seed 300), the condition (the table block's pair includes a steep edge) checked, and the
+  yaw afterwards within the scoring's tolerance.
 """
 from __future__ import annotations
 
@@ -74,23 +74,26 @@ def test_a_wild_look_in_three_does_not_keep_the_block_from_parallel(held, table,
     assert abs(_wrap90(world.held - world.table)) < 2.0 * PARALLEL_TOL
 
 
-def test_on_the_cell_a_wild_look_is_outvoted(monkeypatch):
-    """Diagnosis seed 203 (at 494b2e9: 'not parallel after 6 turns', its looks 2-19° off the truth): the stack's
-    yaw afterwards is within the scoring's tolerance, though every look is biased (4-6° here)."""
-    t, ctx = above_the_blocks(203)
+def test_on_the_cell_a_block_whose_pair_has_a_steep_edge_is_read_by_its_level_edge(monkeypatch):
+    """Diagnosis seed 300 (at 21c589d: placed 11.6° off, not verified): the table block's 'pair' in the camera
+    chosen includes a vertical edge (74° from x); read by its level edge and the k the other camera sees it
+    with, the stack's yaw ends within the scoring's tolerance."""
+    t, ctx = above_the_blocks(300)
     w = t.cell.world
-    errors: list[float] = []
-    yaws = rb._yaws
+    steep_pairs: list[bool] = []
+    loop = rb.loop_yaws
 
-    def recording(held, table, k_known=None):
-        out = yaws(held, table, k_known)
-        other = next(n for n in ("b1", "b2") if n != w.held)
-        truth = _wrap90(w.part_pose(other).yaw - w.part_pose(w.held).yaw)
-        errors.append(abs(_wrap90(_wrap90(out[0]) - truth)))
-        return out
-    monkeypatch.setattr(rb, "_yaws", recording)
+    def recording(held, table, *args):
+        pair = True
+        try:
+            rb.rectified_yaw(table)
+        except ValueError:
+            pair = False
+        steep_pairs.append(pair and rb._trusted(table) is None)
+        return loop(held, table, *args)
+    monkeypatch.setattr(rb, "loop_yaws", recording)
     ctx.call("align-blocks")
-    assert errors and min(errors) > PARALLEL_TOL             # the condition: no look tells parallel to 1.5°
+    assert any(steep_pairs)                                  # the condition: a pair with a steep edge was seen
     assert yaw_between(w) < 10.0                              # sim.score.STACK_YAW_TOL
 
 

@@ -150,41 +150,61 @@ def _yaws(held: Shape, table: Shape, k_known: float | None = None) -> tuple[floa
 STEEP_DEG = 60.0
 
 
-def loop_yaws(held: Shape, table: Shape, k_known: float | None, held_ks: list[float],
-              table_ks: list[float] | None = None) -> tuple[float, float | None]:
-    """(table yaw − held yaw, a k seen) for one look of the turning loop; *held_ks* gathers the held block's k.
+def _trusted(shape: Shape) -> tuple[float, float] | None:
+    """(yaw, k) from two bottom edges neither of which is steeper than :data:`STEEP_DEG`, or None."""
+    try:
+        return rectified_yaw(shape, None, STEEP_DEG)
+    except ValueError:
+        return None
 
-    As :func:`misalignment`'s reading, except that a held-block edge steeper than :data:`STEEP_DEG` is not
-    a bottom edge, and a held block that shows one edge is rectified by the median of the k it showed before
-    (the table block's k only when it has shown none: it is seen from higher, some 0.3 larger on seed 203);
-    with no k from anywhere, the steep edge is taken for a bottom edge after all.  The table block, which does
-    not move, is rectified likewise by the median of the k it showed (*table_ks*), the held block's only when
-    it has shown none (diagnosis seed 305: its one-edge looks read with the held block's k 0.40 instead of
-    its own 0.75 were 16° off, the turns chased them).
+
+def loop_yaws(held: Shape, table: Shape, k_known: float | None, held_ks: list[float],
+              table_ks: list[float] | None = None,
+              other: tuple[Shape, Shape] | None = None) -> tuple[float, float | None]:
+    """(table yaw − held yaw, a k seen) for one look of the turning loop; *held_ks*, *table_ks* gather each
+    block's k in this camera over the looks.
+
+    As :func:`misalignment`'s reading, except that an edge steeper than :data:`STEEP_DEG` is not a bottom edge
+    when a more level one is seen, and a block that shows no two trusted edges is read by its level edge,
+    rectified by its own k: the median of what it showed in earlier looks (turning about the vertical changes
+    a block's yaw, not how it is seen), else what it shows now in the *other* camera (held, table there: the
+    cameras are side by side, they see it from nearly the same height), else the other block's (seen from
+    another height: the held block's k is some 0.3 smaller than the table block's, diagnosis seeds 203, 305),
+    else *k_known*.  With no k from anywhere the block's two edges are taken as they are.
     """
-    try:
-        yh, kh = rectified_yaw(held, None, STEEP_DEG)
-        held_ks.append(kh)
-    except ValueError:
-        yh, kh = None, None
     table_ks = [] if table_ks is None else table_ks
-    try:
-        yt, kt = rectified_yaw(table)
-        table_ks.append(kt)
-    except ValueError:
-        yt, kt = None, None
-    k_h = float(np.median(held_ks)) if held_ks else None
-    k_t = float(np.median(table_ks)) if table_ks else None
-    if yh is None:
-        k = k_h if k_h is not None else (k_t if k_t is not None else k_known)
-        if k is None:           # nothing else to rectify by: the steep edge is taken as a bottom edge after all
-            yh, kh = rectified_yaw(held)
-            held_ks.append(kh)
-        else:
-            yh, _ = rectified_yaw(held, k, STEEP_DEG)
-    if yt is None:
-        k = k_t if k_t is not None else (kh if kh is not None else (k_h if k_h is not None else k_known))
-        yt, _ = rectified_yaw(table, k)
+    got = {"held": _trusted(held), "table": _trusted(table)}
+    if got["held"] is not None:
+        held_ks.append(got["held"][1])
+    if got["table"] is not None:
+        table_ks.append(got["table"][1])
+    there = {"held": _trusted(other[0]), "table": _trusted(other[1])} if other is not None else {}
+
+    def k_for(name: str, mine: list[float], theirs: list[float]) -> float | None:
+        if mine:
+            return float(np.median(mine))
+        seen_there = there.get(name)
+        if seen_there is not None:
+            return seen_there[1]
+        if theirs:
+            return float(np.median(theirs))
+        return k_known
+
+    def yaw(name: str, shape: Shape, mine: list[float], theirs: list[float]) -> float:
+        trusted = got[name]
+        if trusted is not None:
+            return trusted[0]
+        k = k_for(name, mine, theirs)
+        if k is None:
+            y, k_seen = rectified_yaw(shape)
+            mine.append(k_seen)
+            return y
+        return rectified_yaw(shape, k, STEEP_DEG)[0]
+
+    yh = yaw("held", held, held_ks, table_ks)
+    yt = yaw("table", table, table_ks, held_ks)
+    kt = got["table"][1] if got["table"] is not None else None
+    kh = got["held"][1] if got["held"] is not None else None
     return yt - yh, kt if kt is not None else kh
 
 
@@ -257,7 +277,10 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     def read() -> float:
         nonlocal k_known
         try:
-            d, k = loop_yaws(servo.held[cam].shape, servo.table[cam].shape, k_known, held_ks, table_ks)
+            o = next(c for c in CAMERAS if c != cam)
+            d, k = loop_yaws(servo.held[cam].shape, servo.table[cam].shape, k_known, held_ks, table_ks,
+                             (servo.held[o].shape, servo.table[o].shape) if o in servo.held and o in servo.table
+                             else None)
         except ValueError as exc:
             raise ModuleFailure("hand-with-block-rotate-to-parallel", f"in the {cam} camera: {exc}") from None
         k_known = k if k is not None else k_known
