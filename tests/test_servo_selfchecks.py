@@ -185,3 +185,18 @@ def test_rotate_to_parallel_fails_by_name_when_the_readings_never_bracket():
     with pytest.raises(ModuleFailure) as exc:
         hand_rotate_to_parallel(cell, ImageEdge((0.0, 0.0), (45.0, 0.0)), servo)
     assert exc.value.module == "hand-rotate-to-parallel"
+
+
+@pytest.mark.parametrize("distance, pitch", [(1500.0, 25.0), (1500.0, 50.0)])
+@pytest.mark.parametrize("seed", [10, 12])
+def test_reach_at_the_far_end_of_the_thesis_range_is_square_and_on_the_part(distance, pitch, seed):
+    """§4.7's ranges (50-150 cm, 25-50° down) are where reach must not fail: at 150 cm the fingertips are
+    ~40 px apart (44 px at 140 cm, against ~110 at 55 cm), where the fingertip line's reading is coarsest.
+    A guard of the range, not of one recovery: the loop before the bracketed turns passed these too (seed
+    10 there: 8 turns, 2.0° off).  Seeds 10 and 12 (6° and 18° off head-on): the first two of the four run
+    at these corners (10-13, all within 1.7 mm / 2°, diagnosed on nothing)."""
+    sc, pl = trial(default_cell(), seed, "b4", pitch=(pitch, pitch), camera={"distance": [distance, distance]})
+    r = reach_run(Context(sc.devices), sc.devices.locations["b4.get"])
+    x, y, yaw = truth(sc, "b4")
+    assert math.hypot(x - r.x, y - r.y) < 2.5, (r, (x, y, yaw))
+    assert abs((yaw - r.yaw + 45.0) % 90.0 - 45.0) < 2.5, (r, (x, y, yaw))
