@@ -43,7 +43,9 @@ class FakeHead:
         self.moves: list[float] = []
 
     def frame(self) -> np.ndarray:
-        return _draw([self.held, _table(BAND_PX_PER_MM * max(self.h, 0.0))])
+        # from high above (here over 60 mm) the outline grows against its width as the head comes down
+        band = BAND_PX_PER_MM * (max(self.h, 0.0) if self.h <= 60.0 else 120.0 - self.h)
+        return _draw([self.held, _table(band)])
 
 
 class FakeCamera:
@@ -112,10 +114,12 @@ def test_view_gaps_fine_descent_stops_level_with_the_top_face(start):
     assert abs(head.h) <= 3.0 + 1e-9
 
 
-def test_view_gap_edges_stops_level_with_the_face_and_fails_by_name():
+@pytest.mark.parametrize("start", [55.0, 70.0, 105.0])
+def test_view_gap_edges_stops_level_with_the_face_and_fails_by_name(start):
     """The held block's bottom never reads straight (a V, seen from below): the head stops once it is level
-    with the table block's top face, not down by the table where head-vertical refuses."""
-    head = FakeHead(70.0, HELD_V, floor=-60.0)
+    with the table block's top face, not down by the table where head-vertical refuses, nor high above
+    where the outline at first grows as the head comes down (from over 60 mm here)."""
+    head = FakeHead(start, HELD_V, floor=-60.0)
     with pytest.raises(ModuleFailure) as exc:
         view_gap_edges(FakeCtx(head))
     assert exc.value.module == "view-gap-edges"

@@ -257,7 +257,8 @@ def gap_edges_parallel(held: Shape, table: Shape) -> float | None:
     returns="the head moves made",
 )
 def view_gap_edges(ctx) -> int:
-    least = float("inf")
+    prev: float | None = None
+    fell = False
     angles: list[float | None] = []
     for moves in range(MAX_MOVES + 1):
         seen = ctx.call("get-two-blocks-stereo")
@@ -267,14 +268,19 @@ def view_gap_edges(ctx) -> int:
         # below the table block's top face the edges cannot come straighter: the table block's height ratio
         # (view-gap's test of level) has stopped falling.  The head stops a step up, a usable side view, rather
         # than coming on down until head-vertical refuses (seeds 1020-1029: 2-14 mm above the table)
+        # Only after it has been falling: seen from more than some 45° above, coming down makes the outline
+        # taller against its width at first (40·cos + D·sin peaks there; diagnosis seeds 302, 311, 312
+        # stopped 36-39 cm up on that)
         r = _level(ctx, "view-gap-edges", strict=False)
-        if r is not None and r > least - LEVEL_EPS:
+        if r is not None and prev is not None and r < prev - LEVEL_EPS:
+            fell = True
+        elif r is not None and prev is not None and fell:
             if moves:
                 ctx.call("head-vertical", EDGES_STEP)      # back to the last look that fell: within a step
             raise ModuleFailure("view-gap-edges", "the gap edges did not lie straight and parallel "
                                                   f"({_angles(angles)}) by the time the head was level with "
                                                   "the table block's top face")
-        least = r if r is not None else least
+        prev = r if r is not None else prev
         if moves == MAX_MOVES:
             break
         try:
