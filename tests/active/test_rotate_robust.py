@@ -140,3 +140,14 @@ def test_a_table_block_showing_one_edge_is_rectified_by_its_own_k():
     d_other, _ = rb.loop_yaws(held, table, None, [], [])
     assert abs(_wrap90(d_other - want)) > 3.0                     # the condition: the held block's k is wrong here
     assert _wrap90(d_own - want) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_a_held_block_showing_one_edge_borrows_the_k_of_a_table_pair_with_a_steep_edge():
+    """Diagnosis seeds 311, 320: the held block shows one edge, the table block two of which one is steep, no
+    earlier look: the table's two edges give the k (as chapter 6's first reading did), no 'one bottom edge'."""
+    held = cube_bottom(3.0, 0.75, at=(200.0, 150.0))
+    table = face_on_with_a_leaning_vertical(low=(200.0, 350.0))
+    with pytest.raises(ValueError, match="one bottom edge"):
+        rb.rectified_yaw(held)
+    d, _ = rb.loop_yaws(held, table, None, [], [])
+    assert d == pytest.approx(rb._yaws(held, table)[0])

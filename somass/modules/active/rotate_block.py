@@ -201,8 +201,14 @@ def loop_yaws(held: Shape, table: Shape, k_known: float | None, held_ks: list[fl
             return y
         return rectified_yaw(shape, k, STEEP_DEG)[0]
 
-    yh = yaw("held", held, held_ks, table_ks)
-    yt = yaw("table", table, table_ks, held_ks)
+    try:
+        yh = yaw("held", held, held_ks, table_ks)
+        yt = yaw("table", table, table_ks, held_ks)
+    except ValueError:
+        # the held block shows one edge and nothing yet to rectify it by: the table block's two edges, steep or
+        # not, give the k (diagnosis seeds 311, 320: 'only one bottom edge seen' otherwise)
+        yt = yaw("table", table, table_ks, held_ks)
+        yh = yaw("held", held, held_ks, table_ks)
     kt = got["table"][1] if got["table"] is not None else None
     kh = got["held"][1] if got["held"] is not None else None
     return yt - yh, kt if kt is not None else kh
