@@ -183,6 +183,13 @@ def loop_yaws(held: Shape, table: Shape, k_known: float | None, held_ks: list[fl
     def k_for(name: str, mine: list[float], theirs: list[float]) -> float | None:
         if mine:
             return float(np.median(mine))
+        if name == "table":
+            # the table block's two edges, one steep: their k, though its yaw is read by the level edge alone
+            # (diagnosis seed 316: the k of the other camera's view or of the held block read it 17° off)
+            try:
+                return rectified_yaw(table)[1]
+            except ValueError:
+                pass
         seen_there = there.get(name)
         if seen_there is not None:
             return seen_there[1]
