@@ -149,5 +149,9 @@ def test_a_held_block_showing_one_edge_borrows_the_k_of_a_table_pair_with_a_stee
     table = face_on_with_a_leaning_vertical(low=(200.0, 350.0))
     with pytest.raises(ValueError, match="one bottom edge"):
         rb.rectified_yaw(held)
-    d, _ = rb.loop_yaws(held, table, None, [], [])
-    assert d == pytest.approx(rb._yaws(held, table)[0])
+    ks: list[float] = []
+    d, _ = rb.loop_yaws(held, table, None, [], ks)
+    k = rb.rectified_yaw(table)[1]
+    assert ks == [pytest.approx(k)]
+    want = rb.rectified_yaw(table, k, rb.STEEP_DEG)[0] - rb.rectified_yaw(held, k)[0]    # the table by its level edge
+    assert d == pytest.approx(want)

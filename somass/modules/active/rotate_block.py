@@ -187,9 +187,12 @@ def loop_yaws(held: Shape, table: Shape, k_known: float | None, held_ks: list[fl
             # the table block's two edges, one steep: their k, though its yaw is read by the level edge alone
             # (diagnosis seed 316: the k of the other camera's view or of the held block read it 17° off)
             try:
-                return rectified_yaw(table)[1]
+                k_pair = rectified_yaw(table)[1]
             except ValueError:
                 pass
+            else:
+                mine.append(k_pair)      # what the table block showed: the held block may borrow it
+                return k_pair
         seen_there = there.get(name)
         if seen_there is not None:
             return seen_there[1]
