@@ -18,7 +18,6 @@ import pytest
 from sim.cell import build
 from sim.head import Aim
 from somass.context import Context
-from somass.devices import Camera, CameraHead, Cell
 from somass.geometry import Transform
 from somass.modules.active.head_centre import Centred
 from somass.modules.active.head_design import CENTRE_TOL
@@ -27,20 +26,9 @@ from somass.modules.active.head_steps import Stepped
 from somass.modules.stereo.seeing import wood_blobs
 from somass.registry import ModuleFailure
 
+from .conftest import strict_context as strict
+
 CELL = "plans/cells/active.toml"
-
-
-class Only:
-    """A device that offers only its protocol's members: anything else a module reaches for is an error."""
-
-    def __init__(self, device, protocol):
-        self._device = device
-        self._names = {n for n in dir(protocol) if not n.startswith("_")}
-
-    def __getattr__(self, name):
-        if name not in self._names:
-            raise AttributeError(f"{name!r} is not part of the device protocol")
-        return getattr(self._device, name)
 
 
 def cell(seed: int, away: bool = True):
@@ -50,14 +38,6 @@ def cell(seed: int, away: bool = True):
         c.devices.hand.move_to(Transform.xyz_rz(-250.0, 250.0, 300.0, 90.0))
         c.devices.hand.wait()
     return c
-
-
-def strict(c) -> Context:
-    """A context on *c* whose head and cameras offer only the CameraHead and Camera protocols."""
-    dv = c.devices
-    return Context(Cell(dv.clock, dv.hand, dv.gripper, heads={"adept": Only(dv.heads["adept"], CameraHead)},
-                        cameras={n: Only(dv.cameras[n], Camera) for n in ("left", "right")},
-                        carriers=dict(dv.carriers), primary="left", name="active"))
 
 
 def head(c):
