@@ -46,6 +46,7 @@ import numpy as np
 
 from somass.context import Context
 from somass.devices import Cell
+from somass.experiments.stored import CommandError, stored
 from somass.registry import ModuleFailure, Ref
 
 #: The thesis's figures (§6.9).
@@ -274,14 +275,6 @@ def seed_trial(make: Callable[[int], ActiveSetup], view_gap: str, index: int) ->
     return trial_to_json(run_one(index, make(index), view_gap))
 
 
-class CommandError(Exception):
-    """A failure of the experiment as a whole (not of a stack); *code* is the exit status."""
-
-    def __init__(self, message: str, code: int):
-        super().__init__(message)
-        self.code = code
-
-
 def command(n: int, seed: int, cell_path: str, view_gap: str, trial: Callable[[dict, int], dict],
             workers: int, db: str | None, echo: Callable[[str], None]) -> ActiveReport:
     """``somass experiment stack-two-blocks``: *n* stacks on the trials machinery (as ``vision-assembly``).
@@ -293,34 +286,21 @@ def command(n: int, seed: int, cell_path: str, view_gap: str, trial: Callable[[d
     alone, so the report is the same with any number of workers (but the wall and CPU times).
     """
     import os
-    from pathlib import Path
 
     from somass.trials import engine
-    from somass.trials.db import DatabaseError, ResultsDB
-    from somass.trials.spec import content_hash, project_version
 
     if view_gap not in VIEW_GAP:
         raise CommandError(f"error: --view-gap must be one of {', '.join(VIEW_GAP)}, not {view_gap!r}", 2)
     spec = {"cell": cell_path, "seed": seed, "view_gap": view_gap}
-    trials: dict[int, ActiveTrial] = {}
-    store, key = None, ""
-    try:
-        if db is not None:
-            try:
-                store = ResultsDB(db)
-            except DatabaseError as exc:
-                raise CommandError(str(exc), 2) from None
-            params = {"seed": seed, "view_gap": view_gap, "cell_hash": content_hash(Path(cell_path))}
-            key = store.add_experiment("stack-two-blocks", params, project_version())
-            trials.update({i: trial_from_json(d) for i, d in store.experiment_trials(key).items() if i < n})
+    with stored(db, "stack-two-blocks", {"seed": seed, "view_gap": view_gap}, cell_path) as store:
+        trials = {i: trial_from_json(d) for i, d in store.trials(n).items()}
         todo = [i for i in range(n) if i not in trials]
-        if store is not None and db is not None:
+        if db is not None:
             echo(f"stack-two-blocks: {len(trials)} of {n} stacks stored, {len(todo)} to run; db: {os.path.abspath(db)}")
 
         def on_result(index: int, data: dict) -> None:
             t = trial_from_json(data)
-            if store is not None:
-                store.add_experiment_trial(key, index, t.verified, data)
+            store.add(index, t.verified, data)
             trials[index] = t
             echo(f"seed {seed + index}: " + ("verified" if t.verified else (t.failure or "not verified")))
 
@@ -328,9 +308,6 @@ def command(n: int, seed: int, cell_path: str, view_gap: str, trial: Callable[[d
             engine.run(spec, todo, trial, on_result, workers=workers)
         except (engine.TrialCrash, engine.EngineError) as exc:
             raise CommandError(f"error: {exc}", 1) from None
-    finally:
-        if store is not None:
-            store.close()
     return ActiveReport([trials[i] for i in range(n)], seed, view_gap)
 
 

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
+from somass.experiments.stored import CommandError, stored
 from somass.trials.outcome import assumption, outcome
 from somass.trials.summary import wilson
 
@@ -176,14 +177,6 @@ def plan_figures(figures: Iterable[str], shape_path: Callable[[str], str], cell_
     return out
 
 
-class CommandError(Exception):
-    """A failure of the experiment as a whole (not of an assembly); *code* is the exit status."""
-
-    def __init__(self, message: str, code: int):
-        super().__init__(message)
-        self.code = code
-
-
 def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], trial: Callable[[dict, int], dict],
             workers: int, db: str | None, echo: Callable[[str], None]) -> Report:
     """``somass experiment vision-assembly``: plan *shapes* (figure -> shape path), run *n* assemblies.
@@ -196,48 +189,35 @@ def command(n: int, first_seed: int, cell_path: str, shapes: Mapping[str, str], 
     import tempfile
 
     from somass.trials import engine
-    from somass.trials.db import DatabaseError, ResultsDB
-    from somass.trials.spec import content_hash, project_version
 
     tmp = Path(tempfile.mkdtemp(prefix="somass-vision-"))
-    store, key = None, ""
     try:
         try:
             plans = plan_figures(shapes, shapes.__getitem__, cell_path, tmp)
         except ValueError as exc:
             raise CommandError(f"error: {exc}", 1) from None
-        done: dict[int, Trial] = {}
-        if db is not None:
+        params = {"figures": list(plans), "seed": first_seed, "disturbance": list(DISTURBANCE)}
+        with stored(db, "vision-assembly", params, cell_path) as store:
+            done = {i: Trial(**d) for i, d in store.trials(n).items()}
+
+            def run_series(runs: Sequence[tuple[int, str]], on_result: Callable[[int, dict], None]) -> None:
+                # scored by each plan's somass-target header: every part in its own cells (less its pads), which
+                # is stricter than --shape's "the parts fill the figure"
+                spec = {"by_seed": {str(seed): {"plan": plan, "cell": cell_path, "disturbance": list(DISTURBANCE)}
+                                    for seed, plan in runs}}
+                engine.run(spec, [seed for seed, _ in runs], functools.partial(seed_trial, trial), on_result,
+                           workers=workers)
+
+            def on_trial(t: Trial) -> None:
+                store.add(t.index, t.verified, t.as_dict())
+                echo(f"{t.figure} seed {t.seed}: " + ("verified" if t.verified else f"{t.module}: {t.message}"))
+
             try:
-                store = ResultsDB(db)
-            except DatabaseError as exc:
-                raise CommandError(str(exc), 2) from None
-            params = {"figures": list(plans), "seed": first_seed, "cell_hash": content_hash(Path(cell_path)),
-                      "disturbance": list(DISTURBANCE)}
-            key = store.add_experiment("vision-assembly", params, project_version())
-            done = {i: Trial(**d) for i, d in store.experiment_trials(key).items() if i < n}
-
-        def run_series(runs: Sequence[tuple[int, str]], on_result: Callable[[int, dict], None]) -> None:
-            # scored by each plan's somass-target header: every part in its own cells (less its pads), which
-            # is stricter than --shape's "the parts fill the figure"
-            spec = {"by_seed": {str(seed): {"plan": plan, "cell": cell_path, "disturbance": list(DISTURBANCE)}
-                                for seed, plan in runs}}
-            engine.run(spec, [seed for seed, _ in runs], functools.partial(seed_trial, trial), on_result,
-                       workers=workers)
-
-        def on_trial(t: Trial) -> None:
-            if store is not None:
-                store.add_experiment_trial(key, t.index, t.verified, t.as_dict())
-            echo(f"{t.figure} seed {t.seed}: " + ("verified" if t.verified else f"{t.module}: {t.message}"))
-
-        try:
-            report = run(plans, n, first_seed, run_series, done=done, on_trial=on_trial)
-            return Report(report.trials, report.figures, Path(cell_path).stem)
-        except (engine.TrialCrash, engine.EngineError) as exc:
-            raise CommandError(f"error: {exc}", 1) from None
+                report = run(plans, n, first_seed, run_series, done=done, on_trial=on_trial)
+                return Report(report.trials, report.figures, Path(cell_path).stem)
+            except (engine.TrialCrash, engine.EngineError) as exc:
+                raise CommandError(f"error: {exc}", 1) from None
     finally:
-        if store is not None:
-            store.close()
         shutil.rmtree(tmp, ignore_errors=True)
 
 
