@@ -47,7 +47,7 @@ import cv2
 import numpy as np
 
 from somass.modules.active.design import CAMERAS, FAMILY, LEFT, RIGHT
-from somass.modules.active.seeing import Shape, side_edges
+from somass.modules.active.seeing import Shape
 from somass.modules.active.state import BlockServo
 from somass.modules.stereo.seeing import wood_mask
 from somass.modules.stereo.calibrate import updated
@@ -86,32 +86,6 @@ BOTH_SIDES = True
 def translation(held: Shape, table: Shape) -> tuple[float, float]:
     """The shape attractor's translation of the held block's outline onto the table block's, at its centroid."""
     return attract(held.segments(), table.segments()).displacement(held.centroid)
-
-
-def outer_edge(shape: Shape, side: str):
-    """The block's outermost vertical edge on *side* (its silhouette there), or None."""
-    edges = side_edges(shape, side)
-    if not edges:
-        return None
-    pick = max if side == "right" else min
-    return pick(edges, key=lambda e: 0.5 * (e[0][0] + e[1][0]))
-
-
-def edge_offset(held: Shape, table: Shape, side: str, vertical) -> float:
-    """Pixels, along the image x, from the line the held block's outer vertical edge on *side* would come
-    down along (the image of the hand's vertical motion, *vertical* = (dx, dy) per unit of m3) to the table
-    block's outer edge on that side.
-
-    With one edge each, the shape attractor's translation (8.28 for a single pair) is the vector between the
-    edges' middles; it is taken across the line of descent.
-    """
-    he, te = outer_edge(held, side), outer_edge(table, side)
-    if he is None or te is None:
-        who = "held" if he is None else "table"
-        raise ValueError(f"no vertical edge on the {side} of the {who} block")
-    tx, ty = 0.5 * (te[0] + te[1]) - 0.5 * (he[0] + he[1])
-    dx, dy = float(vertical[0]), float(vertical[1])
-    return float(tx - (dx / dy) * ty) if abs(dy) > 1e-9 else float(tx)
 
 
 def edge_line(bgr: np.ndarray, shape: Shape, side: str) -> tuple[float, float, float, float] | None:

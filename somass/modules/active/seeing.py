@@ -107,13 +107,6 @@ def vertical_edges(shape: Shape) -> list[tuple[np.ndarray, np.ndarray]]:
     return sorted(out, key=lambda e: -float(np.hypot(*(e[1] - e[0]))))
 
 
-def side_edges(shape: Shape, side: str) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The vertical edges on the ``"left"`` or ``"right"`` of the shape (of its centroid), longest first (§6.6)."""
-    cx = shape.centroid[0]
-    keep = (lambda x: x > cx) if side == "right" else (lambda x: x < cx)
-    return [e for e in vertical_edges(shape) if keep(0.5 * (e[0][0] + e[1][0]))]
-
-
 def bottom_edges(shape: Shape) -> list[tuple[np.ndarray, np.ndarray]]:
     """The outline's edges below the centroid that are not vertical, longest first (figure 6-6)."""
     cy = shape.centroid[1]
