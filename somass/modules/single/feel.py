@@ -50,6 +50,15 @@ SIDE_RES = 0.25         #: mm: each side's edge to this, so the felt direction i
 #: 3° let a test's hand stop 3.8° off (the footprint past the face's side reads the edge short)
 PARALLEL_TOL = 2.0
 TURNS = 6               #: hand-feel-parallel turns at most this many times (each takes 60-90 % of the error)
+#: mm either side of the grasped cube's side, as the camera placed it, that hand-feel-parallel looks for the
+#: face's end along the edge: past reach's worst position error on the §4.7 set-up, 3.2 mm (EDGE_SEARCH's
+#: figure); further off, the face's sides are felt coarsely first (PROBE_STEP steps)
+ALONG_SEARCH = 4.0
+#: mm: the camera's place along the edge is kept while the felt end puts the cube within this of it (the
+#: bisection's resolution, EDGE_RES); further, the touch's place is taken.  zpick may grasp across the other
+#: axis, and its single snap then keeps an error along this edge (bathtub diagnosis seeds 13, 45: the zed
+#: 1.5-2.2 mm off along it, and the next part, put 2 mm from it, landed on its cube)
+ALONG_TOL = EDGE_RES
 
 
 def _move(ctx, dx: float, dy: float, dz: float) -> None:
@@ -263,24 +272,33 @@ class OffTheFace(ModuleFailure):
     for the face's middle instead (hand-feel-parallel)."""
 
 
+class StillOnTheFace(ModuleFailure):
+    """The closed fingers were still on the top face as far beyond the camera's edge as :func:`crossing` may
+    look (its second failure): along the edge, a face longer than a cube does not end there (the zed's bar)."""
+
+
 def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str,
-             search: float = EDGE_SEARCH, res: float = EDGE_RES) -> float:
+             search: float = EDGE_SEARCH, res: float = EDGE_RES, half: float | None = None,
+             reach: float = EDGE_REACH) -> float:
     """How far beyond *base* along *outward* (mm) the top face's far edge is, felt with the closed fingers.
 
     Bisection between a touch on the face and one off it, from ±*search* to *res*, looking further a search
-    width at a time up to EDGE_REACH; beyond that the edge the camera saw was not this face's: a named failure of
-    *module*.  The fingers must be closed; they are left above the top.
+    width at a time up to *reach*; beyond that the edge the camera saw was not this face's: a named failure of
+    *module*.  *half* is the closed fingers' footprint half-extent along *outward*: the finger width's half
+    across the jaws (the default), the finger thickness along them.  The fingers must be closed; they are
+    left above the top.
     """
     hand = ctx.hand()
     shape = ctx.hand_shape
     level = top + shape.tip_length / 2.0
     above = level + PROBE_CLEAR
+    half = shape.finger_width / 2.0 if half is None else half
 
     def on(w: float) -> bool:
         """A touch with the footprint's near side at *w* mm beyond *base*: on the face?"""
         _move(ctx, 0.0, 0.0, above - hand.here().position[2])
         hand.wait()
-        d = base + (w + shape.finger_width / 2.0) * outward - np.asarray(hand.here().position[:2])
+        d = base + (w + half) * outward - np.asarray(hand.here().position[:2])
         _move(ctx, float(d[0]), float(d[1]), 0.0)
         hand.wait()
         z = touch(ctx, top)
@@ -293,8 +311,8 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
         # the edge is further in than the camera saw: look further in, a search width at a time
         while True:
             lo, hi = lo - search, lo
-            if -lo > EDGE_REACH:
-                raise OffTheFace(module, f"the fingers are not on the top face {EDGE_REACH:.0f} mm "
+            if -lo > reach:
+                raise OffTheFace(module, f"the fingers are not on the top face {reach:.0f} mm "
                                          "inside the edge the camera saw")
             if on(lo):
                 break
@@ -302,9 +320,9 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
         # the edge is further out than the camera saw (seed 337 of the reach cell): look further out
         while True:
             lo, hi = hi, hi + search
-            if hi > EDGE_REACH:
-                raise ModuleFailure(module, f"the fingers are still on the top face {EDGE_REACH:.0f} "
-                                            "mm beyond the edge the camera saw")
+            if hi > reach:
+                raise StillOnTheFace(module, f"the fingers are still on the top face {reach:.0f} "
+                                             "mm beyond the edge the camera saw")
             if not on(hi):
                 break
     while hi - lo > res:
@@ -393,11 +411,10 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
             ctx.call("hand-rotate", angle)
             hand.wait()
             turned, turns = turned + angle, turns + 1
-        if turns:
-            # turned: the camera's point may now be past the face's side (it was on another edge's line), so
-            # the face's sides along the turned hand's y bound where along the edge the part is
-            ax, ay = sv.hand_axes(hand.here().yaw)
-            base = _within_face(ctx, top, base, sign * ax, ay)
+        # where along the edge: the touches so far fixed the part's place across the edge only; along it the
+        # place is still the camera's (or, turned, on another edge's line), so feel the face's end
+        ax, ay = sv.hand_axes(hand.here().yaw)
+        base = _along_edge(ctx, top, base, sign * ax, ay)
     finally:
         _lift_and_open(ctx, top)
     return base, turned
@@ -418,9 +435,11 @@ def _face_middle(ctx, top: float, inside: np.ndarray, across: np.ndarray) -> np.
 
 
 def _within_face(ctx, top: float, edge: np.ndarray, out: np.ndarray, across: np.ndarray) -> np.ndarray:
-    """*edge*, a point of the felt far edge, moved along it to within half a cube of the face's sides.
+    """*edge*, a point of the felt far edge, moved along it to the middle of the face's cube nearest to it.
 
-    The sides are felt from half a cube inside the edge; a face one cube across has one place, its middle.
+    The sides are felt from half a cube inside the edge, in PROBE_STEP steps (so to ±PROBE_STEP/2); the face
+    is a row of cubes between them, and the grasped cube is one of them: the camera's place says which.  It
+    moves only when the touch puts that cube's middle more than PROBE_STEP/2 from the camera's place.
     """
     hand = ctx.hand()
     inside = edge - 0.5 * ctx.cube * out
@@ -433,6 +452,54 @@ def _within_face(ctx, top: float, edge: np.ndarray, out: np.ndarray, across: np.
     if sides is None:
         raise ModuleFailure("hand-feel-parallel", "the fingers are not on the top face half a cube inside the "
                                                   "edge they felt")
-    lo, hi = sides[0] + 0.5 * ctx.cube, sides[1] - 0.5 * ctx.cube
-    at = min(hi, max(lo, 0.0)) if lo <= hi else 0.5 * (lo + hi)
-    return edge + at * across
+    lo, hi = sides
+    n = max(1, round((hi - lo) / ctx.cube))
+    if n == 1:
+        at = 0.5 * (lo + hi)
+    else:
+        first, last = lo + 0.5 * ctx.cube, hi - 0.5 * ctx.cube
+        at = min((first + k * (last - first) / (n - 1) for k in range(n)), key=abs)
+    return edge + (at if abs(at) > PROBE_STEP / 2.0 else 0.0) * across
+
+
+def _along_edge(ctx, top: float, edge: np.ndarray, out: np.ndarray, across: np.ndarray) -> np.ndarray:
+    """*edge*, a point of the felt far edge at the camera's place along it, moved to where the touch puts the
+    grasped cube along the edge.
+
+    The camera put the grasped cube's centre half a cube along the edge from the outline's top corner, so one
+    of the cube's sides along the edge is an end of the top face.  :func:`_end` feels for it near either side;
+    when neither is within ALONG_SEARCH (the camera's place more than that off: chair seed 446's ell, 17.9 mm,
+    or a hand turned onto another edge's line), the face's sides are felt coarsely and the place is bounded
+    by them first (:func:`_within_face`), then made fine.  A face that extends beyond both of the cube's sides
+    (the middle of a longer top) does not bound the place: the camera's stands.
+    """
+    at = _end(ctx, top, edge, out, across)
+    if at is not None:
+        return at
+    edge = _within_face(ctx, top, edge, out, across)
+    at = _end(ctx, top, edge, out, across)
+    return edge if at is None else at
+
+
+def _end(ctx, top: float, edge: np.ndarray, out: np.ndarray, across: np.ndarray) -> np.ndarray | None:
+    """The place along the edge given by the top face's end felt within ALONG_SEARCH of the grasped cube's
+    side (either side, + *across* first), by bisection to EDGE_RES with the closed fingers' footprint (the
+    finger thickness either side of the tool point along the jaws); None if no end is that near.
+
+    The place moves only when it is more than ALONG_TOL from the camera's: a touch does not trade the
+    camera's fraction of a mm for its own resolution.
+    """
+    _, gripper, _, _ = rig(ctx)
+    half = 0.5 * ctx.cube
+    inside = np.asarray(edge, float) - half * out      # on the grasped cube's line along the edge, in its middle
+    gripper.close()
+    gripper.wait()
+    for sign in (1.0, -1.0):
+        d = sign * across
+        try:
+            s = crossing(ctx, top, d, inside + half * d, "hand-feel-parallel", search=ALONG_SEARCH, res=EDGE_RES,
+                         half=ctx.hand_shape.finger_thickness, reach=ALONG_SEARCH)
+        except (OffTheFace, StillOnTheFace):
+            continue
+        return np.asarray(edge, float) + (sign * s if abs(s) > ALONG_TOL else 0.0) * across
+    return None
