@@ -302,3 +302,61 @@ def test_find_part_takes_the_other_edge_when_a_step_cuts_the_parallel_one_short(
     r = ctx.call("hand-approach", view)
     p = sc.world.parts["b6"]
     assert math.hypot(r.x - p.x, r.y - p.y) < 2.0, (r.x - p.x, r.y - p.y)
+
+
+def _felt_along(seed: int, part: str, off: float, turn: float = 0.0):
+    """hand-feel-parallel with the hand parallel to the part (or a quarter *turn* from it: the face's other
+    edge) and the camera's place *off* mm along the felt edge from the grasped cube's middle.  Returns the
+    returned point's error along the edge and across it (mm, scoring from the truth), and the cell."""
+    sc, _ = trial(default_cell(), seed, part)
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, part)
+    half = 0.5 * sc.world.parts[part].cube
+    ax, ay = sv.hand_axes(yaw + turn)
+    top = _hand_over(sc, part, np.array([x, y]) + off * ay, yaw + turn)
+    edge, turned = ctx.call("hand-feel-parallel", top, ax, np.array([x, y]) + half * ax + off * ay)
+    assert turned == 0.0
+    d = np.asarray(edge, float) - (x, y)
+    return float(d @ ay), float(d @ ax) - half, sc
+
+
+# (seed, part, turn): b3 (fork2) shows a one-cube face; turned a quarter, the zed's (b6) two-cube bar runs
+# along the felt edge, the end with a lower neighbour one side of the grasped cube (bathtub seeds 13, 45)
+FACES = [(5, "b3", 0.0), (13, "b6", 90.0), (13, "b6", 0.0)]
+
+
+@pytest.mark.parametrize("seed, part, turn", FACES)
+@pytest.mark.parametrize("off", [1.6, -2.2, 3.5])
+def test_the_place_along_the_felt_edge_is_corrected_by_touch(seed, part, turn, off):
+    """The camera put the grasped cube 1.5-3.5 mm off along the edge the fingers felt (bathtub diagnosis
+    seeds 13, 45: the zed 1.5-2.2 mm off, put so that the next part landed on it): the face's end, felt by
+    bisection, puts it back within the touch's resolution."""
+    along, across, sc = _felt_along(seed, part, off, turn)
+    assert abs(along) < 0.5, along
+    assert abs(across) < 1.0, across
+    assert not sc.devices.gripper.holding
+
+
+@pytest.mark.parametrize("seed, part, turn", FACES)
+def test_a_place_within_the_touchs_resolution_is_left_as_the_camera_put_it(seed, part, turn):
+    """0.3 mm off: within what the touch can tell (ALONG_TOL), so the camera's place stands, to the bit."""
+    off = 0.6 * F.ALONG_TOL
+    along, _, _ = _felt_along(seed, part, off, turn)
+    assert along == pytest.approx(off, abs=1e-9)
+
+
+@pytest.mark.parametrize("seed, part, turn, off", [(5, "b3", 0.0, 17.9), (5, "b3", 0.0, -12.0),
+                                                   (13, "b6", 90.0, 10.0), (13, "b6", 90.0, -12.0)])
+def test_a_place_far_off_along_the_edge_is_bounded_by_the_faces_sides(seed, part, turn, off):
+    """Further off than the end is looked for (chair diagnosis seed 446: the l1ell 17.9 mm off, the closed
+    fingers still partly on the face): the face's sides, felt coarsely, say which of its cubes the camera
+    meant, and the end then makes it fine; on the zed's bar 10-12 mm off is still its nearer cube."""
+    along, _, _ = _felt_along(seed, part, off, turn)
+    assert abs(along) < 0.5, along
+
+
+def test_on_a_longer_face_the_camera_says_which_cube():
+    """17.9 mm along the zed's bar from the grasped cube is nearer its other cube: the touch cannot tell
+    which cube the plan grasps, so it takes the camera's nearest (a cube off, in the face's grid)."""
+    along, _, sc = _felt_along(13, "b6", 17.9, 90.0)
+    assert abs(abs(along) - sc.world.parts["b6"].cube) < 0.5, along
