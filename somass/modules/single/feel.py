@@ -339,7 +339,8 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
 @behaviour(
     "hand-feel-parallel",
     objective="Feel the top face's far edge at two points along it with the closed fingers, and turn the hand "
-              "parallel to it when the camera's edge left it turned; return a point of the edge, felt.",
+              "parallel to it when the camera's edge left it turned; then feel the face's end along the edge, "
+              "and return the edge's point across from the grasped cube's middle, felt both ways.",
     params=(param("top", "value", doc="the height of the part's top face (mm), from the plan's location"),
             param("outward", "value", doc="unit approach-plane direction away from the camera, across the edge"),
             param("edge", "value", doc="(x, y) mm: a point of the far edge as the camera saw it")),
@@ -350,9 +351,12 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
     failures=("the fingers are not on the top face 24 mm inside the edge the camera saw",
               "the fingers are still on the top face 24 mm beyond the edge the camera saw",
               "touched something well above the part's top",
-              "the hand is still turned from the edge it feels after 3 turns"),
+              "the hand is still turned from the edge it feels after 6 turns",
+              "the fingers are not on the top face half a cube inside the edge they felt"),
     requires=("hand-empty",),
-    knows=("threshold: the hand parallel to the felt edge within 2°", "size: the edge felt 9 mm either side of the middle"),
+    knows=("threshold: the hand parallel to the felt edge within 2°", "size: the edge felt 9 mm either side of the middle",
+           "size: the face's end looked for 4 mm either side of the grasped cube's side",
+           "threshold: the camera's place along the edge kept within 0.5 mm of the felt one"),
     senses=("z-force",), coupling=("closed-loop", "each touch, and each turn", "the felt edge is parallel to the jaws"),
     section="beyond the thesis: hand-rotate-to-parallel (§4.4.2) checked by touch, §3.3, §7.2",
     family=FAMILY, level="ground",
@@ -366,7 +370,12 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
     when the hand was more than 45° off, so the regrasp takes another cube and zput stops a cube high
     (default cell seed 1's fork2, 53° off); zpick's single snap moves it along the hand's x (seed 7's zed).
     The touch can tell: the edge felt at two points along it gives its direction, independently of the
-    camera.  Turn by it and feel again; a hand still turned after TURNS turns is a named failure."""
+    camera.  Turn by it and feel again; a hand still turned after TURNS turns is a named failure.
+
+    Along the edge the touches across it say nothing, and the place there is the camera's: 1.5-2.2 mm off on
+    the zed (bathtub diagnosis seeds 13, 45, which zpick's single snap across the other axis kept, so the
+    next part landed on it) and 17.9 mm on chair seed 446's ell (zget's snap then missed it).  So the face's
+    end is felt too (:func:`_along_edge`), and the place moves when the touch puts it beyond ALONG_TOL."""
     hand, gripper, _, _ = rig(ctx)
     base = np.asarray(edge, float)
     sign = 1.0 if float(np.asarray(outward, float) @ sv.hand_axes(hand.here().yaw)[0]) > 0 else -1.0

@@ -48,7 +48,7 @@ def reach_run(ctx, p: Transform) -> ReachResult:
               "hand-approach: the camera is near the horizontal",
               "head-find-view: the view is still steeper than 50° after 6 moves",
               "hand-feel-parallel: the top face's far edge is not within 24 mm of where the camera saw it",
-              "hand-feel-parallel: the hand is still turned from the edge it feels after 3 turns"),
+              "hand-feel-parallel: the hand is still turned from the edge it feels after 6 turns"),
     requires=("hand-empty", "part-near-nominal(p)"),
     ensures=("part-at-nominal(p)", "hand-near(p)", "camera-aimed-at(p)", "camera-sees-hand", "T-valid"),
     knows=("location: p, the part's nominal location", "location: the meeting place, in hand and in head coordinates",
