@@ -42,7 +42,13 @@ def test_the_misalignment_now_is_the_median_of_the_looks_carried_forward(looks, 
 
 
 class MisreadingCube(TurningCube):
-    """TurningCube whose looks 2, 5, 8 … of the held block is drawn *wild* degrees off its true yaw."""
+    """TurningCube whose looks 2, 5, 8 … of the held block is drawn *wild* degrees off its true yaw.
+
+    A wild look is drawn as what it was on the cell: the held block showing one bottom edge (a face near
+    square to the camera, its vertical edge or its perspective misread, diagnosis seed 203), its level edge
+    *wild* degrees off.  Such a look is ill-posed (no two trusted bottom edges): the module estimates by the
+    well-posed ones, and checks a disagreeing ill-posed one by a turn that shows the block well.
+    """
 
     def __init__(self, held: float, table: float, sense: float, k: float, wild: float):
         super().__init__(held, table, sense, k)
@@ -53,11 +59,26 @@ class MisreadingCube(TurningCube):
             return super().call(name, *args)
         servo = args[0]
         self.looks += 1
-        off = self.wild if self.looks % 3 == 2 else 0.0     # the first look after a turn
+        wild = self.looks % 3 == 2                           # the first look after a turn
         for cam in CAMERAS:
-            servo.held[cam] = rb_shape(self.held + off, self.k, (200.0, 150.0))
+            servo.held[cam] = (one_edge(self.held + self.wild, self.k, (200.0, 150.0)) if wild
+                               else rb_shape(self.held, self.k, (200.0, 150.0)))
             servo.table[cam] = rb_shape(self.table, self.k, (200.0, 350.0))
         return servo
+
+
+def one_edge(yaw: float, k: float, at, side: float = 60.0):
+    """A held block read by one level bottom edge at rectified *yaw* (its second one hidden), face on."""
+    from types import SimpleNamespace
+    y = _wrap90(yaw)
+    u = np.array([math.cos(math.radians(y)), -k * math.sin(math.radians(y))]) * side
+    low = np.array(at)
+    if u[1] > 0:
+        u = -u
+    up = np.array([0.0, -side])
+    poly = np.array([low, low + u, low + u + up, low + up])
+    cx, cy = poly.mean(axis=0)
+    return SimpleNamespace(shape=Shape((float(cx), float(cy)), 1000.0, (0, 0, 1, 1), poly, (1.0, 1.0, 0.0)))
 
 
 def rb_shape(yaw: float, k: float, at):
@@ -71,6 +92,37 @@ def test_a_wild_look_in_three_does_not_keep_the_block_from_parallel(held, table,
     world = MisreadingCube(held, table, sense, 0.6, wild)
     hand_with_block_rotate_to_parallel(world, BlockServo({}, {}))
     assert world.looks >= 3                                   # a wild look was among them
+    assert abs(_wrap90(world.held - world.table)) < 2.0 * PARALLEL_TOL
+
+
+class SquareMisreadingCube(TurningCube):
+    """TurningCube whose held block, whenever it is within *square* degrees of square to the camera, shows one
+    bottom edge read *wild* degrees off: the systematic misread of the cell's one-edge looks (diagnosis seed
+    203: the held block seen shallowly, k about 0.4, its one-edge looks 9-10° off, its two-edge ones within
+    1°; a median of all looks chased both and failed 'not parallel after 6 turns')."""
+
+    def __init__(self, held: float, table: float, sense: float, k: float, wild: float, square: float):
+        super().__init__(held, table, sense, k)
+        self.wild, self.square, self.looks = wild, square, 0
+
+    def call(self, name, *args):
+        if name != "track-blocks":
+            return super().call(name, *args)
+        servo = args[0]
+        self.looks += 1
+        for cam in CAMERAS:
+            servo.held[cam] = (one_edge(self.held + self.wild, self.k, (200.0, 150.0))
+                               if abs(_wrap90(self.held)) < self.square
+                               else rb_shape(self.held, self.k, (200.0, 350.0 - 200.0)))
+            servo.table[cam] = rb_shape(self.table, self.k, (200.0, 350.0))
+        return servo
+
+
+@pytest.mark.parametrize("held, table, sense, wild", [(30.0, 5.0, 1.0, 10.0), (30.0, 5.0, -1.0, -10.0),
+                                                      (-28.0, 8.0, 1.0, 9.0), (35.0, -3.0, -1.0, 12.0)])
+def test_one_edge_looks_misread_alike_are_checked_and_outvoted_by_well_posed_ones(held, table, sense, wild):
+    world = SquareMisreadingCube(held, table, sense, 0.6, wild, 20.0)
+    hand_with_block_rotate_to_parallel(world, BlockServo({}, {}))
     assert abs(_wrap90(world.held - world.table)) < 2.0 * PARALLEL_TOL
 
 

@@ -241,12 +241,59 @@ def robust_misalignment(looks, turned: float, sense: float) -> float:
     return float(np.median(now))
 
 
+def well_posed(looks: list[tuple[float, float, int]]) -> list[tuple[float, float]]:
+    """The looks to estimate by: (reading, wrist degrees turned when read) of those whose view was best posed.
+
+    A look's quality is how many of the two blocks showed two trusted bottom edges in it (§6.6: "the camera
+    that can see the view of the bottom edges most clearly").  A block read by its one level edge is read
+    through a k taken from elsewhere, and its edge's slope, divided by that k, carries the perspective the
+    affine view leaves out: the held block rotated 150-170 mm above the table block is seen shallowly (k
+    about 0.4), and there one-edge looks read 9-10° off while its two-edge looks, a few degrees of turn
+    away, read within 1° (diagnosis seed 203: -7.9, -7.8, -6.1, -6.5° against the truth's -8.2, -6.8,
+    -6.9, -5.7°; the one-edge looks +4.7, +4.6° against -5.5°; it failed 'not parallel after 6 turns'
+    chasing both).  The wrist's turns carry a well-posed look forward to any pose (the median of
+    :func:`robust_misalignment`), so the ill-posed ones are not read at all once a better one exists.
+    """
+    best = max(q for _, _, q in looks)
+    return [(d, t) for d, t, q in looks if q == best]
+
+
 def _clearest(servo: BlockServo) -> str:
     """The camera that sees the table block's bottom edges most clearly: the longer of its two shorter edges."""
     def score(cam: str) -> float:
         ls = [float(np.hypot(*(e[1] - e[0]))) for e in bottom_pair(servo.table[cam].shape)]
         return min(ls[:2]) if len(ls) >= 2 else 0.0
     return max(CAMERAS, key=score)
+
+
+#: m3 units (mm on the RTX's zed): how far the held block is lowered when neither camera sees it well.  It is
+#: held 130-150 mm above the table block's top (pick's lift, then the servo above it from the raised head):
+#: lowered by this it is still 50-70 mm clear of it.  Not fitted: chosen so that a block that far off
+#: across (the approximate servo leaves it up to ~30 mm, diagnosis seed 203) is still well clear above.
+LOWER = 80.0
+
+
+def _sees_held_well(servo: BlockServo) -> bool:
+    """Whether some camera sees the held block's two bottom edges, neither steep (a k of its own)."""
+    return any(_trusted(servo.held[c].shape) is not None for c in CAMERAS if c in servo.held)
+
+
+def _see_well(ctx, servo: BlockServo) -> BlockServo:
+    """Change the view when the held block's reading would be ill-posed (§6.5: a view that cannot tell is
+    changed, not read).  Held high above the table block, nearer the head's height, it is seen shallowly (k
+    0.35-0.4 against the table block's 0.75), a face within some 30° of square to the camera shows one
+    bottom edge, and that edge read through the table block's k is 10-15° off (diagnosis seed 320: the held
+    block's k 0.35, the table's 0.73 borrowed, readings 11-14° off, 'not parallel after 6 turns').  Lowered
+    towards the table block it is seen from nearer the same direction: larger k, the two blocks' k alike."""
+    if _sees_held_well(servo) or servo.cal is None:
+        return servo
+    move = np.array([0.0, 0.0, -LOWER])
+    ctx.call("hand-move-motors", *move)
+    servo.moves += 1
+    servo = ctx.call("track-blocks", servo, servo.cal.full @ move)
+    ctx.log(f"hand-with-block-rotate-to-parallel: lowered the held block {LOWER:.0f} mm to see it better "
+            f"(seen well now: {_sees_held_well(servo)})")
+    return servo
 
 
 @behaviour(
@@ -256,10 +303,11 @@ def _clearest(servo: BlockServo) -> str:
     params=(param("servo", "value", doc="BlockServo (the two blocks tracked)"),),
     assumptions=("the held block is above the other, both seen apart from above (view-closeup, head-vertical)",
                  "the wrist turns the held block about the vertical", "the blocks are cubes"),
-    uses=("track-blocks", "hand-rotate"),
+    uses=("track-blocks", "hand-rotate", "hand-move-motors"),
     failures=("no bottom edge of a block seen", "the turn does not show", "not parallel after 6 turns"),
     requires=("part-in-hand",),
-    knows=("threshold: parallel within 1.5°",), senses=("camera",),
+    knows=("threshold: parallel within 1.5°",
+           "height: lowered 80 mm when no camera sees the held block's two bottom edges"), senses=("camera",),
     coupling=("closed-loop", "each turn (look and turn)", "the bottom edges are parallel"),
     section="§6.6, figure 6-6, appendix A", family=FAMILY, level="ground",
     returns="the rotation made in all (degrees)",
@@ -267,6 +315,7 @@ def _clearest(servo: BlockServo) -> str:
 def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     arm = ctx.hand()
     servo = ctx.call("track-blocks", servo, None)
+    servo = _see_well(ctx, servo)
     cam = _clearest(servo)
     total = 0.0
     try:
@@ -290,8 +339,11 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     held_ks: list[float] = []
     table_ks: list[float] = []
 
+    quality = 0                  # of the last look: how many of its two blocks showed two trusted edges
+
     def read() -> float:
-        nonlocal k_known
+        nonlocal k_known, quality
+        quality = sum(_trusted(t[cam].shape) is not None for t in (servo.held, servo.table))
         try:
             o = next(c for c in CAMERAS if c != cam)
             d, k = loop_yaws(servo.held[cam].shape, servo.table[cam].shape, k_known, held_ks, table_ks,
@@ -306,21 +358,30 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     est = 0.0
     last: float | None = None
     gain = 1.0
-    looks: list[tuple[float, float]] = []     # (reading, wrist turned in this loop when it was read)
+    looks: list[tuple[float, float, int]] = []    # (reading, wrist turned in this loop when read, quality)
     turned = 0.0
+    probed = False
     for turn in range(MAX_TURNS + 1):
-        looks.append((d, turned))
-        est = robust_misalignment(looks, turned, sense)
-        if abs(est) < PARALLEL_TOL and abs(d) < SETTLED_DEG:
+        looks.append((d, turned, quality))
+        est = robust_misalignment(well_posed(looks), turned, sense)
+        # an ill-posed look (a worse view than the best so far) that disagrees with the estimate is checked
+        # once by a turn that shows the held block well (a look both ways), then outvoted
+        ill = quality < max(q for _, _, q in looks)
+        disagrees = abs(_wrap90(d - est)) > SETTLED_DEG
+        if abs(est) < PARALLEL_TOL and (abs(d) < SETTLED_DEG or (ill and (probed or not disagrees))):
             return total            # parallel, and the last look does not say otherwise
         if turn == MAX_TURNS:
             if len(looks) >= 3 and abs(est) < SETTLED_DEG:
                 return total        # the readings scatter about parallel: as near as the looks can tell
             break
-        if last is not None and est * last < 0:
-            gain = max(0.5, 0.7 * gain)    # overshot: the readings scatter by a few degrees (seed 110)
-        last = est
-        a = gain * est / sense
+        if ill and disagrees and not probed and 0 < turn < MAX_TURNS - 1:
+            probed, last, gain = True, None, 1.0
+            a = math.copysign(SHOW_TURN, est / sense)
+        else:
+            if last is not None and est * last < 0:
+                gain = max(0.5, 0.7 * gain)    # overshot: the readings scatter by a few degrees (seed 110)
+            last = est
+            a = gain * est / sense
         if turn == 0:
             a = max(-FIRST_TURN_LIMIT, min(FIRST_TURN_LIMIT, a))
         ctx.call("hand-rotate", a)
