@@ -35,14 +35,41 @@ def content_hash(path: Path) -> str:
     return hashlib.sha256(data).hexdigest()[:HASH_DIGITS]
 
 
+#: The packages whose code a trial's outcome depends on: the modules and the simulated cell beside them.
+CODE_PACKAGES = ("somass", "sim")
+
+
 def project_version() -> str:
-    """The installed somass version (recorded with every trial)."""
+    """The installed somass version and a hash of its code, e.g. ``0.5.0+code.1a2b3c4d5e6f7a8b``.
+
+    Recorded with every trial and part of every series' key, so that a
+    ``--db`` run resumed after the modules or the cell changed starts a new
+    series instead of mixing the old code's outcomes with the new's: a
+    package version alone does not change while a checkout is being worked on.
+    The hash covers the ``.py``, ``.lark`` and bundled data files of the
+    ``somass`` and ``sim`` packages (found on disk beside this one; ``sim`` is
+    read, never imported, so the seam holds), by relative path and bytes.
+    """
     from importlib.metadata import PackageNotFoundError, version
 
     try:
-        return version("somass")
+        number = version("somass")
     except PackageNotFoundError:
-        return "unknown"
+        number = "unknown"
+    return f"{number}+code.{code_hash(Path(__file__).resolve().parents[2])}"
+
+
+def code_hash(root: Path) -> str:
+    """sha256 over every source and data file of :data:`CODE_PACKAGES` under ``root`` (path, then bytes)."""
+    digest = hashlib.sha256()
+    for package in CODE_PACKAGES:
+        files = sorted(f for f in (root / package).rglob("*")
+                       if f.is_file() and f.suffix in {".py", ".lark", ".toml", ".txt", ".shape"}
+                       and "__pycache__" not in f.parts)
+        for f in files:
+            digest.update(f.relative_to(root).as_posix().encode() + b"\0")
+            digest.update(f.read_bytes() + b"\0")
+    return digest.hexdigest()[:HASH_DIGITS]
 
 
 @dataclass(frozen=True)
