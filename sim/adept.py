@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.motion_profile import MotionProfile
+from sim.owned import owned
 from sim.world import World
 from somass.geometry import Transform
 
@@ -66,8 +67,8 @@ def _pose(x, y, z, yaw, pitch) -> Transform:
     """``TRANS(x, y, z):RZ(yaw):RY(pitch)``, built in one go (it runs every physics step)."""
     cz, sz = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
     cp, sp = math.cos(math.radians(pitch)), math.sin(math.radians(pitch))
-    return Transform(np.array([[cz * cp, -sz, cz * sp, x], [sz * cp, cz, sz * sp, y],
-                               [-sp, 0.0, cp, z], [0.0, 0.0, 0.0, 1.0]]))
+    return owned(np.array([[cz * cp, -sz, cz * sp, x], [sz * cp, cz, sz * sp, y],
+                           [-sp, 0.0, cp, z], [0.0, 0.0, 0.0, 1.0]]))
 
 
 class AdeptArm(MotionProfile):
@@ -144,11 +145,13 @@ class AdeptArm(MotionProfile):
 
     def _apply(self) -> None:
         """Where the hand really is: belief plus accuracy plus repeatability error."""
-        x, y, z, yaw, pitch = self._pos
+        # as Python floats (the same doubles, the same operations): numpy's cost per scalar is
+        # most of this, and it runs every physics step of a motion
+        x, y, z, yaw, pitch = self._pos.tolist()
         p = np.array([x, y, z])
-        e = self.errors.accuracy(p) + self._off
+        ex, ey, ez = (self.errors.accuracy(p) + self._off).tolist()
         dyaw = self.errors.yaw_amp * math.sin(0.004 * x + 0.003 * y + 1.0)
-        self.world.hand_pose = _pose(x + e[0], y + e[1], z + e[2], yaw + dyaw, pitch)
+        self.world.hand_pose = _pose(x + ex, y + ey, z + ez, yaw + dyaw, pitch)
 
 
 class AdeptGripper:

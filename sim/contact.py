@@ -61,6 +61,7 @@ class Bodies:
     space: pymunk.Space
     _bodies: dict[str, pymunk.Body]
     _pcache: dict[str, tuple[float, int]]
+    _pcache_version: int
     _awake: set[str]
     _moved: set[str]
     _support: dict[str, tuple[Contact, ...]]
@@ -73,6 +74,7 @@ class Bodies:
         self.space.iterations = self.physics.iterations
         self._bodies = {}
         self._pcache = {}      # per part in the space: reach (mm), level mask
+        self._pcache_version = 0   # counts the changes to _pcache (sim.pushers keeps rows made from it)
         self._awake = set()    # parts that may move this step
         self._moved = set()    # parts pushed since the world last came to rest
         self._support = {}     # per part in the space: the patches it rests on (sim.support.Contact)
@@ -100,6 +102,7 @@ class Bodies:
             levels |= sh.filter.categories
         reach = max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * 0.75
         self._pcache[p.name] = (reach, levels)
+        self._pcache_version += 1
         self._bodies[p.name] = body
         self._support[p.name] = tuple(contacts)
         self._attach_friction(p.name)
@@ -241,6 +244,7 @@ class Bodies:
                 live.extend(j for j, sup, _, _ in joints if sup == name and j.a is body)
         del self._bodies[name]
         self._pcache.pop(name, None)
+        self._pcache_version += 1
         self._support.pop(name, None)
         self._friction.pop(name, None)
         self.space.remove(*live, *body.shapes, body)

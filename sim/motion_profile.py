@@ -42,6 +42,7 @@ class MotionProfile:
     _off_from: np.ndarray   #: the offset the motion started with
     _off_to: np.ndarray     #: the offset it ends with
     _check_z: float         #: the height at which the clearance below is measured again (mm)
+    _seg: tuple | None      #: the motion's differences, kept (:meth:`_segment`)
 
     def _init_profile(self, pos: np.ndarray) -> None:
         """Rest at *pos* with no offset."""
@@ -54,6 +55,7 @@ class MotionProfile:
         self._off_from = np.zeros(3)
         self._off_to = np.zeros(3)
         self._check_z = math.inf
+        self._seg: tuple | None = None     # see _segment
 
     @property
     def moving(self) -> bool:
@@ -70,14 +72,32 @@ class MotionProfile:
     def step(self, dt: float) -> None:
         if self._t >= self._dur:
             self.world.speed_hint = 0.0
-        if self._t < self._dur:
-            self._t = min(self._dur, self._t + dt)
-            f = self._t / self._dur
-            self._pos = self._from + f * (self._to - self._from)
-            self._off = self._off_from + f * (self._off_to - self._off_from)
-            self._apply()
-            if self._to[2] < self._from[2] and self._pos[2] < self.BLOCK_CHECK_BELOW and self._pos[2] <= self._check_z:
+            return
+        self._t = min(self._dur, self._t + dt)
+        f = self._t / self._dur
+        seg = self._segment()
+        self._pos = self._from + f * seg[4]
+        self._off = self._off_from + f * seg[5]
+        self._apply()
+        if seg[6]:
+            z = float(self._pos[2])
+            if z < self.BLOCK_CHECK_BELOW and z <= self._check_z:
                 self._force_limit()
+
+    def _segment(self) -> tuple:
+        """The motion in progress's differences (to - from, for the pose and the offset) and whether it descends.
+
+        Remembered for the four arrays it was made from (each motion, stop
+        and force-limited halt binds new ones; none is changed in place), so
+        a step does the one multiply and add per vector it has always done.
+        """
+        seg = self._seg
+        if seg is not None and seg[0] is self._from and seg[1] is self._to and seg[2] is self._off_from \
+                and seg[3] is self._off_to:
+            return seg
+        seg = self._seg = (self._from, self._to, self._off_from, self._off_to, self._to - self._from,
+                           self._off_to - self._off_from, bool(self._to[2] < self._from[2]))
+        return seg
 
     def _force_limit(self) -> None:
         """The z axis is force limited: a descending hand stops where the world stops it.

@@ -21,6 +21,7 @@ import pymunk
 
 from sim.config import EdgeGeometry, HandGeometry, Physics
 from sim.contact import CONTACT_MARGIN, box, levels_mask
+from sim.owned import compose
 from sim.part import Part
 from sim.solid import Solid
 from somass.geometry import Transform
@@ -72,8 +73,9 @@ def _finger_extents(hg: HandGeometry, pitch: float, jaw_width: float) -> list[tu
         local = np.array([[x, y, z] for x in xs for y in ys for z in zs])
         pts = local @ rot.T
         lo_, hi_ = pts.min(axis=0), pts.max(axis=0)
-        out.append(((lo_[0] + hi_[0]) / 2, (lo_[1] + hi_[1]) / 2, lo_[2], hi_[2],
-                    hi_[0] - lo_[0], hi_[1] - lo_[1]))
+        # as Python floats (the same doubles): every physics step does arithmetic on them
+        out.append(tuple(float(v) for v in ((lo_[0] + hi_[0]) / 2, (lo_[1] + hi_[1]) / 2, lo_[2], hi_[2],
+                                            hi_[0] - lo_[0], hi_[1] - lo_[1])))
     return out
 
 
@@ -90,6 +92,7 @@ class Pushers:
     edge_down: bool
     speed_hint: float
     _pcache: dict[str, tuple[float, int]]
+    _pcache_version: int
     _awake: set[str]
     _moved: set[str]
     _fingers: list[_Pusher]
@@ -106,6 +109,9 @@ class Pushers:
         self._lcache: dict[tuple[float, float, float], int] = {}
         self._close = []
         self._targets = None            # (hand pose, jaw width, edge down, targets) last computed
+        self._gap_kept: tuple | None = None  # see _gap_rows
+        self._fboxes: tuple | None = None    # see _finger_boxes
+        self._foffsets: tuple | None = None  # (hand geometry, jaw width, the fingers' offsets in the hand)
         self.speed_hint = 0.0           # mm/s the hand may move at (the arm sets it)
         self.edge_down = False
         hg = self.hand_geometry
@@ -124,26 +130,43 @@ class Pushers:
         return _Pusher(body, shape, (max(xs) - min(xs), max(ys) - min(ys)))
 
     def _finger_boxes(self) -> list[Solid]:
-        """The two fingers (upper part and white tip) in the world, as solids."""
+        """The two fingers (upper part and white tip) in the world, as solids.
+
+        Remembered for the hand's pose (the object), the jaw's width and the
+        hand's geometry: a camera's frame and the descent's clearance ask for
+        them at the same pose (solids are immutable, so the same ones serve).
+        """
+        kept = self._fboxes
+        if kept is not None and kept[0] is self.hand_pose and kept[1] == self.jaw_width \
+                and kept[2] is self.hand_geometry:
+            return list(kept[3])
         hg = self.hand_geometry
+        offs = self._foffsets
+        if offs is None or offs[0] is not hg or offs[1] != self.jaw_width:
+            offs = self._foffsets = (hg, self.jaw_width, [])
+            for side in (-1, 1):
+                y = side * (self.jaw_width / 2 + hg.finger_thickness / 2)
+                up_len = hg.finger_length - hg.tip_length
+                offs[2].append((Transform.trans(0, y, hg.tip_length / 2 + up_len / 2), Transform.trans(0, y, 0)))
         out = []
-        for side in (-1, 1):
-            y = side * (self.jaw_width / 2 + hg.finger_thickness / 2)
-            up_len = hg.finger_length - hg.tip_length
-            upper = self.hand_pose @ Transform.trans(0, y, hg.tip_length / 2 + up_len / 2)
-            tip = self.hand_pose @ Transform.trans(0, y, 0)
+        up_len = hg.finger_length - hg.tip_length
+        for up_off, tip_off in offs[2]:
+            upper = compose(self.hand_pose, up_off)
+            tip = compose(self.hand_pose, tip_off)
             out.append(Solid(upper, (hg.finger_width, hg.finger_thickness, up_len), "finger", "finger"))
             out.append(Solid(tip, (hg.finger_width, hg.finger_thickness, hg.tip_length), "fingertip", "finger"))
+        self._fboxes = (self.hand_pose, self.jaw_width, hg, tuple(out))
         return out
 
-    def _finger_geometry(self) -> list[tuple[float, float, float, float, float, float]]:
+    def _finger_geometry(self, m: list | None = None) -> list[tuple[float, float, float, float, float, float]]:
         """Per finger: world centre (x, y), height range (lo, hi), footprint (w across, t along the jaw).
 
         The footprint is the finger's extent in the hand's yaw frame, so a
         pitched wrist (side grasp) lays the finger's length on the table plane.
+        *m* is the hand pose's matrix as nested lists, if the caller has it already.
         """
         # the matrix's entries as Python floats: the same doubles, without numpy's cost per scalar
-        (m00, m01, _, tx), (m10, m11, _, ty), (m20, _, m22, tz), _ = self.hand_pose.matrix.tolist()
+        (m00, m01, _, tx), (m10, m11, _, ty), (m20, _, m22, tz), _ = m if m is not None else self.hand_pose.matrix.tolist()
         pitch = math.atan2(-m20, m22)
         key = (round(pitch, 9), self.jaw_width)
         cached = self._fcache.get(key)
@@ -175,9 +198,11 @@ class Pushers:
 
     def _compute_targets(self) -> list[tuple[_Pusher, float, float, float, float, float, bool]]:
         ph = self.physics
-        yaw = math.radians(self.hand_pose.yaw)
+        # the pose's matrix once, as Python floats; yaw and position as Transform.yaw and .position compute them
+        m = self.hand_pose.matrix.tolist()
+        yaw = math.radians(math.degrees(math.atan2(m[1][0], m[0][0])))
         out = []
-        for pusher, (x, y, lo, hi, w, t) in zip(self._fingers, self._finger_geometry()):
+        for pusher, (x, y, lo, hi, w, t) in zip(self._fingers, self._finger_geometry(m)):
             if abs(w - pusher.dims[0]) > 1e-6 or abs(t - pusher.dims[1]) > 1e-6:
                 old = pusher.shape.filter
                 self.space.remove(pusher.shape)
@@ -189,7 +214,7 @@ class Pushers:
             out.append((pusher, x, y, yaw, lo, hi, True))
         if self._edge is not None:
             eg = self.edge_geometry
-            x, y, z = self.hand_pose.position
+            x, y, z = m[0][3], m[1][3], m[2][3]
             lo = max(eg.clearance, z - eg.stroke + eg.clearance) if self.edge_down else z + eg.lifted
             out.append((self._edge, x, y, yaw, lo, lo + eg.height, self.edge_down))
         return out
@@ -260,22 +285,36 @@ class Pushers:
         hw, ht = dims[0] / 2, dims[1] / 2
         best = math.inf
         close = []
-        parts = self.parts
         hypot = math.hypot
-        for name, (radius, levels) in self._pcache.items():
+        near = CONTACT_MARGIN + NEAR_MARGIN
+        for name, p, radius, levels in self._gap_rows():
             if not levels & mask:
                 continue
-            p = parts[name]
             dx, dy = p.x - x, p.y - y
             ex = abs(c * dx + s * dy) - hw
             ey = abs(-s * dx + c * dy) - ht
             g = hypot(ex if ex > 0.0 else 0.0, ey if ey > 0.0 else 0.0) - radius
-            if g < CONTACT_MARGIN + NEAR_MARGIN:
+            if g < near:
                 close.append(name)
             if g < best:
                 best = g
         self._close = close
         return best
+
+    def _gap_rows(self) -> list[tuple[str, Part, float, int]]:
+        """``(name, part, radius, levels)`` of every part in the space, in ``_pcache``'s order.
+
+        Remembered until :mod:`sim.contact` adds or removes a body (it counts
+        them in ``_pcache_version``), so the per-step gap test does no
+        dictionary look-ups.
+        """
+        kept = self._gap_kept
+        if kept is not None and kept[0] == self._pcache_version:
+            return kept[1]
+        parts = self.parts
+        rows = [(name, parts[name], radius, levels) for name, (radius, levels) in self._pcache.items()]
+        self._gap_kept = (self._pcache_version, rows)
+        return rows
 
     def _contact_possible(self, horizon: float) -> bool:
         """Could a pusher reach a part within *horizon* seconds, at the speed it may move?"""

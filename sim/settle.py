@@ -53,9 +53,19 @@ def _footprint(p: Part, centre: np.ndarray) -> np.ndarray:
 _CLEAR = 1.0
 
 
+#: _reach's results per (cells, cube): a part's shape and size do not change while the descent asks every few steps
+_REACHES: dict[tuple, float] = {}
+
+
 def _reach(p: Part) -> float:
     """The radius round (p.x, p.y) that holds every cube's footprint of *p* (its cells' offsets, turned by any yaw)."""
-    return max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * math.sqrt(0.5)
+    key = (p.cells if isinstance(p.cells, tuple) else tuple(p.cells), p.cube)
+    r = _REACHES.get(key)
+    if r is None:
+        if len(_REACHES) > 4096:
+            _REACHES.clear()
+        r = _REACHES[key] = max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * math.sqrt(0.5)
+    return r
 
 
 def _overlaps(a: np.ndarray, b: np.ndarray) -> bool:

@@ -39,6 +39,7 @@ from sim.config import EdgeGeometry, HandGeometry, Physics, RegraspTable
 from sim.contact import Bodies, levels_mask
 from sim.event import Event
 from sim.jaw import Jaw
+from sim.owned import compose
 from sim.part import Part
 from sim.pushers import Pushers
 from sim.settle import Settling
@@ -67,6 +68,7 @@ class World(Pushers, Jaw, Settling, Bodies):
         self._cube_solids = CubeSolids()
         self._hand_kept: tuple | None = None        # (hand pose, jaw and edge key, solids): see _hand_solids
         self._regrasp_solid: tuple | None = None
+        self._palm_offsets: tuple | None = None     # (hand geometry, the palm's and the marker's offsets in the hand)
         self.actors: list[Actor] = []
         #: what else a camera sees, each a callable giving drawables (sim.triangles' cards, §5.3.1)
         self.fixtures: list[Callable[[], list]] = []
@@ -167,10 +169,13 @@ class World(Pushers, Jaw, Settling, Bodies):
                 and kept[4] is self.edge_geometry:
             return kept[2]
         hg = self.hand_geometry
-        top = hg.finger_length - hg.tip_length / 2
-        out = [Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] / 2), hg.palm, "hand", "hand"),
-               Solid(self.hand_pose @ Transform.trans(0, 0, top + hg.palm[2] + hg.marker[2] / 2),
-                     hg.marker, "marker", "hand")]
+        offs = self._palm_offsets
+        if offs is None or offs[0] is not hg:
+            top = hg.finger_length - hg.tip_length / 2
+            offs = self._palm_offsets = (hg, Transform.trans(0, 0, top + hg.palm[2] / 2),
+                                         Transform.trans(0, 0, top + hg.palm[2] + hg.marker[2] / 2))
+        out = [Solid(compose(self.hand_pose, offs[1]), hg.palm, "hand", "hand"),
+               Solid(compose(self.hand_pose, offs[2]), hg.marker, "marker", "hand")]
         out.extend(self._finger_boxes())
         if e is not None:
             eg = self.edge_geometry

@@ -251,7 +251,7 @@ def main() -> None:
     ap.add_argument("--seeds", default="4,5,6", help="comma-separated seeds (default 4,5,6)")
     ap.add_argument("--cell", default=None, help="a cell file (default: the default cell)")
     ap.add_argument("--repeat", type=int, default=1, help="runs per seed; the least CPU time is kept")
-    ap.add_argument("--profile", action="store_true", help="print the top functions by own time")
+    ap.add_argument("--profile", action="store_true", help="print the top functions by own and by cumulative time (BENCH_PROFILE_OUT=FILE: also dump the stats)")
     ap.add_argument("--against", metavar="REV", help="ratio against sim/ files as at git revision REV")
     ap.add_argument("--files", help="with --against: comma-separated sim/ files to take from REV (FILE@REV2: from REV2)")
     ap.add_argument("--pixels", action="store_true",
@@ -298,9 +298,12 @@ def main() -> None:
                   f"{statistics.median(r['cpu'] for r in group):.2f} s CPU, "
                   f"{statistics.median(r['frames'] for r in group):.0f} frames a chair  (goal <= 5 s wall)")
     if prof is not None:
-        s = io.StringIO()
-        pstats.Stats(prof, stream=s).sort_stats("tottime").print_stats(25)
-        print(s.getvalue())
+        for key in ("tottime", "cumulative"):
+            s = io.StringIO()
+            pstats.Stats(prof, stream=s).sort_stats(key).print_stats(30)
+            print(s.getvalue())
+        if os.environ.get("BENCH_PROFILE_OUT"):
+            prof.dump_stats(os.environ["BENCH_PROFILE_OUT"])
 
 
 if __name__ == "__main__":
