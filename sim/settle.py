@@ -23,7 +23,7 @@ from sim.config import RegraspTable
 from sim.event import Event
 from sim.part import Part, split_rotation
 from sim.solid import Solid
-from sim.support import Surface, settle, tip_over
+from sim.support import CLEAR, Surface, reach, settle, tip_over
 
 #: Times a dropped part may tip over before it is left where it lands.
 MAX_TOPPLES = 4
@@ -49,23 +49,9 @@ def _footprint(p: Part, centre: np.ndarray) -> np.ndarray:
     return corners @ r.T + np.array([cx, cy])
 
 
+_reach = reach
 #: mm added to a bounding circle before it rules an overlap out (far above float32 rounding, far below a cube)
-_CLEAR = 1.0
-
-
-#: _reach's results per (cells, cube): a part's shape and size do not change while the descent asks every few steps
-_REACHES: dict[tuple, float] = {}
-
-
-def _reach(p: Part) -> float:
-    """The radius round (p.x, p.y) that holds every cube's footprint of *p* (its cells' offsets, turned by any yaw)."""
-    key = (p.cells if isinstance(p.cells, tuple) else tuple(p.cells), p.cube)
-    r = _REACHES.get(key)
-    if r is None:
-        if len(_REACHES) > 4096:
-            _REACHES.clear()
-        r = _REACHES[key] = max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * math.sqrt(0.5)
-    return r
+_CLEAR = CLEAR
 
 
 def _overlaps(a: np.ndarray, b: np.ndarray) -> bool:

@@ -79,14 +79,38 @@ def _centroid(poly: np.ndarray) -> np.ndarray:
     return np.array([m["m10"] / m["m00"], m["m01"] / m["m00"]])
 
 
+#: mm added to bounding circles before they rule an overlap out (far above float32 rounding, far below a cube)
+CLEAR = 1.0
+#: reach()'s results per (cells, cube)
+_REACHES: dict[tuple, float] = {}
+
+
+def reach(p: Part) -> float:
+    """The radius round (p.x, p.y) that holds every cube's footprint of *p* (its cells' offsets, turned by any yaw)."""
+    key = (p.cells if isinstance(p.cells, tuple) else tuple(p.cells), p.cube)
+    r = _REACHES.get(key)
+    if r is None:
+        if len(_REACHES) > 4096:
+            _REACHES.clear()
+        r = _REACHES[key] = max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * math.sqrt(0.5)
+    return r
+
+
 def settle(part: Part, others: list[Part], surfaces: list[Surface]) -> Settled:
-    """Drop *part* from its present height onto what lies below it."""
+    """Drop *part* from its present height onto what lies below it.
+
+    A part whose bounding circle (:func:`reach`) is more than :data:`CLEAR`
+    from *part*'s cannot overlap it, so its cubes' footprints are neither
+    made nor intersected: the candidates, and so the result, are the same.
+    """
     centres = part.cube_centres()
     half = part.cube / 2.0
     bottoms = centres[:, 2] - half
     # Candidate supporters per cube: (top height, outline, name, area).
     cands: list[list[tuple[float, np.ndarray, str, float]]] = []
-    other_feet = [(o, o.cube_centres(), [o.footprint(i) for i in range(len(o.cells))]) for o in others]
+    r0 = reach(part) + CLEAR
+    other_feet = [(o, o.cube_centres(), [o.footprint(i) for i in range(len(o.cells))]) for o in others
+                  if math.hypot(o.x - part.x, o.y - part.y) <= r0 + reach(o)]
     for i in range(len(part.cells)):
         fp = part.footprint(i)
         lst: list[tuple[float, np.ndarray, str, float]] = []
