@@ -40,6 +40,10 @@ SHORT_SHARE = 0.25
 #: 2·atan(k) or more (53° at k = 0.5), so nothing real is merged; seed 108 (diagnosis) read a level edge
 #: broken in two (-3.6° and 177°) as k ≈ 0 and a yaw of 42.6°, and turned six times without converging.
 SPLIT_EDGE_DEG = 20.0
+#: degrees: the least first turn, from which the wrist's sense is learnt.  The looks scatter by 3-5°
+#: (diagnosis seed 110); a first turn of 2.3° read 2.5° the wrong way (seed 427), the sense was learnt
+#: backwards and every later turn went away from parallel (placed 20.8° off).  Twice the largest scatter.
+SENSE_TURN = 10.0
 #: degrees: a turn made only so that the held block shows a second bottom edge, when neither block does.
 SHOW_TURN = 30.0
 #: degrees: after the last turn, readings that have crossed parallel (the turns damped) and lie within this
@@ -241,6 +245,19 @@ def robust_misalignment(looks, turned: float, sense: float) -> float:
     return float(np.median(now))
 
 
+def _showing_turn(held: Shape, ks: list[float], sense: float) -> float:
+    """The wrist turn (degrees) that brings the held block to 45° from square to the camera, where it shows
+    both bottom edges alike: from its yaw in the camera read by its level edge (rectified by *ks*' median,
+    else 0.5) and the wrist's sense (*sense*: image misalignment per wrist degree; the held block's own image
+    yaw turns by −sense).  A fixed turn either way left it 27.6° from square, one edge still (seed 203)."""
+    k = float(np.median(ks)) if ks else 0.5
+    try:
+        yh = rectified_yaw(held, k, STEEP_DEG)[0]
+    except ValueError:
+        return SHOW_TURN
+    return (math.copysign(45.0, yh) - yh) / -sense
+
+
 def well_posed(looks: list[tuple[float, float, int]]) -> list[tuple[float, float]]:
     """The looks to estimate by: (reading, wrist degrees turned when read) of those whose view was best posed.
 
@@ -266,34 +283,62 @@ def _clearest(servo: BlockServo) -> str:
     return max(CAMERAS, key=score)
 
 
-#: m3 units (mm on the RTX's zed): how far the held block is lowered when neither camera sees it well.  It is
-#: held 130-150 mm above the table block's top (pick's lift, then the servo above it from the raised head):
-#: lowered by this it is still 50-70 mm clear of it.  Not fitted: chosen so that a block that far off
-#: across (the approximate servo leaves it up to ~30 mm, diagnosis seed 203) is still well clear above.
+#: m3 units (mm on the RTX's zed): the most the held block is lowered to be turned.  It is held 130-170 mm
+#: above the table block's top (pick's lift, then the servo above it from the raised head): lowered by this
+#: it is still 50-90 mm clear of it.  Not fitted: chosen to leave a block as far off across as the
+#: approximate servo leaves it (up to ~30 mm, diagnosis seed 203) well clear above.
 LOWER = 80.0
+#: The image gap left between the held block's bottom and the table block's top, as a share of the table
+#: block's image height, when lowering: the two must stay apart in both cameras to be tracked and read
+#: (diagnosis seed 203: lowered 80 mm, 154 px by J where the gap was 134 px, the left camera saw one shape).
+#: Not fitted: half a block.
+KEEP_APART = 0.5
+MIN_LOWER = 20.0        #: m3 units: a lowering smaller than this changes the view too little to make
 
 
-def _sees_held_well(servo: BlockServo) -> bool:
-    """Whether some camera sees the held block's two bottom edges, neither steep (a k of its own)."""
-    return any(_trusted(servo.held[c].shape) is not None for c in CAMERAS if c in servo.held)
+def _lowering(servo: BlockServo) -> float:
+    """How far (m3 units) the held block can come down and stay apart from the table block in both cameras,
+    by J's vertical column (image y per m3 unit) and the image gap now; at most :data:`LOWER`."""
+    assert servo.cal is not None
+    room = LOWER
+    for i, cam in enumerate(CAMERAS):
+        per_unit = abs(float(servo.cal.full[2 + i, 2]))
+        h, t = servo.held[cam].shape, servo.table[cam].shape
+        gap = t.top - h.bottom - KEEP_APART * (t.bottom - t.top)
+        room = min(room, max(gap, 0.0) / max(per_unit, 1e-6))
+    return room
 
 
-def _see_well(ctx, servo: BlockServo) -> BlockServo:
-    """Change the view when the held block's reading would be ill-posed (§6.5: a view that cannot tell is
-    changed, not read).  Held high above the table block, nearer the head's height, it is seen shallowly (k
-    0.35-0.4 against the table block's 0.75), a face within some 30° of square to the camera shows one
-    bottom edge, and that edge read through the table block's k is 10-15° off (diagnosis seed 320: the held
-    block's k 0.35, the table's 0.73 borrowed, readings 11-14° off, 'not parallel after 6 turns').  Lowered
-    towards the table block it is seen from nearer the same direction: larger k, the two blocks' k alike."""
-    if _sees_held_well(servo) or servo.cal is None:
-        return servo
-    move = np.array([0.0, 0.0, -LOWER])
+def _apart(servo: BlockServo) -> bool:
+    return all(servo.held[c].shape is not servo.table[c].shape
+               and servo.held[c].shape.bottom < servo.table[c].shape.top for c in CAMERAS)
+
+
+def _see_well(ctx, servo: BlockServo) -> float:
+    """Lower the held block towards the table block before reading (§6.5: a view that cannot tell is
+    changed, not read; §6.6 compares the two blocks' bottom edges in one camera, which is well posed when
+    both are seen from nearly the same direction).  Held high above the table block, nearer the head's
+    height, it is seen shallowly (k 0.31-0.40 against the table block's 0.71-0.79): a face within some 30°
+    of square shows one bottom edge, read through the table block's k 10-15° off (diagnosis seed 320:
+    'not parallel after 6 turns'), and even its two edges, at k 0.33, read 5-7° off (seed 427, both blocks
+    near 40° to the camera).  Lowered, its k is some 0.5-0.6 (seeds 320, 427).  It comes down only as far
+    as keeps the two apart in both images (:func:`_lowering`), and goes back up if they are not.  Without J
+    (nothing to say where the held block's image will go) it is read where it is.  Returns the m3 lowered."""
+    if servo.cal is None or not all(c in servo.held and c in servo.table for c in CAMERAS):
+        return 0.0
+    dz = _lowering(servo)
+    if dz < MIN_LOWER:
+        return 0.0
+    move = np.array([0.0, 0.0, -dz])
     ctx.call("hand-move-motors", *move)
     servo.moves += 1
-    servo = ctx.call("track-blocks", servo, servo.cal.full @ move)
-    ctx.log(f"hand-with-block-rotate-to-parallel: lowered the held block {LOWER:.0f} mm to see it better "
-            f"(seen well now: {_sees_held_well(servo)})")
-    return servo
+    ctx.call("track-blocks", servo, servo.cal.full @ move)
+    if _apart(servo):
+        return dz
+    ctx.call("hand-move-motors", *(-move))
+    servo.moves += 1
+    ctx.call("track-blocks", servo, servo.cal.full @ -move)
+    return 0.0
 
 
 @behaviour(
@@ -307,15 +352,27 @@ def _see_well(ctx, servo: BlockServo) -> BlockServo:
     failures=("no bottom edge of a block seen", "the turn does not show", "not parallel after 6 turns"),
     requires=("part-in-hand",),
     knows=("threshold: parallel within 1.5°",
-           "height: lowered 80 mm when no camera sees the held block's two bottom edges"), senses=("camera",),
+           "height: lowered up to 80 mm while turning (the two kept apart by half a block), then back up"), senses=("camera",),
     coupling=("closed-loop", "each turn (look and turn)", "the bottom edges are parallel"),
     section="§6.6, figure 6-6, appendix A", family=FAMILY, level="ground",
     returns="the rotation made in all (degrees)",
 )
 def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
-    arm = ctx.hand()
     servo = ctx.call("track-blocks", servo, None)
-    servo = _see_well(ctx, servo)
+    lowered = _see_well(ctx, servo)
+    total = _turn_parallel(ctx, servo)
+    if lowered:
+        # back up where it was: the side view (view-gap) is found with the held block well above the other
+        # (diagnosis seed 424: left 46 mm above it, 14 mm across, the raised head saw the two merged)
+        move = np.array([0.0, 0.0, lowered])
+        ctx.call("hand-move-motors", *move)
+        servo.moves += 1
+        ctx.call("track-blocks", servo, servo.cal.full @ move if servo.cal is not None else None)
+    return total
+
+
+def _turn_parallel(ctx, servo: BlockServo) -> float:
+    arm = ctx.hand()
     cam = _clearest(servo)
     total = 0.0
     try:
@@ -340,10 +397,12 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     table_ks: list[float] = []
 
     quality = 0                  # of the last look: how many of its two blocks showed two trusted edges
+    held_ok = False              # whether the held block did
 
     def read() -> float:
-        nonlocal k_known, quality
-        quality = sum(_trusted(t[cam].shape) is not None for t in (servo.held, servo.table))
+        nonlocal k_known, quality, held_ok
+        held_ok = _trusted(servo.held[cam].shape) is not None
+        quality = int(held_ok) + int(_trusted(servo.table[cam].shape) is not None)
         try:
             o = next(c for c in CAMERAS if c != cam)
             d, k = loop_yaws(servo.held[cam].shape, servo.table[cam].shape, k_known, held_ks, table_ks,
@@ -364,19 +423,22 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     for turn in range(MAX_TURNS + 1):
         looks.append((d, turned, quality))
         est = robust_misalignment(well_posed(looks), turned, sense)
-        # an ill-posed look (a worse view than the best so far) that disagrees with the estimate is checked
-        # once by a turn that shows the held block well (a look both ways), then outvoted
+        # An ill-posed look (a worse view than the best so far) does not veto parallel, and one that disagrees
+        # with the estimate is checked once by a turn that shows the held block well (a look both ways), then
+        # outvoted.  Parallel is not concluded from looks none of which saw the held block's two edges
+        # without that turn either (diagnosis seed 203 lowered: one look, its one edge, read 15.8° off).
         ill = quality < max(q for _, _, q in looks)
         disagrees = abs(_wrap90(d - est)) > SETTLED_DEG
-        if abs(est) < PARALLEL_TOL and (abs(d) < SETTLED_DEG or (ill and (probed or not disagrees))):
+        near = abs(est) < PARALLEL_TOL and (abs(d) < SETTLED_DEG or ill)
+        if near and (held_ok or probed):
             return total            # parallel, and the last look does not say otherwise
         if turn == MAX_TURNS:
             if len(looks) >= 3 and abs(est) < SETTLED_DEG:
                 return total        # the readings scatter about parallel: as near as the looks can tell
             break
-        if ill and disagrees and not probed and 0 < turn < MAX_TURNS - 1:
+        if not probed and 0 < turn < MAX_TURNS - 1 and ((ill and disagrees) or (near and not held_ok)):
             probed, last, gain = True, None, 1.0
-            a = math.copysign(SHOW_TURN, est / sense)
+            a = _showing_turn(servo.held[cam].shape, held_ks or table_ks, sense)
         else:
             if last is not None and est * last < 0:
                 gain = max(0.5, 0.7 * gain)    # overshot: the readings scatter by a few degrees (seed 110)
@@ -384,6 +446,8 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
             a = gain * est / sense
         if turn == 0:
             a = max(-FIRST_TURN_LIMIT, min(FIRST_TURN_LIMIT, a))
+            if abs(a) < SENSE_TURN:
+                a = math.copysign(SENSE_TURN, a)    # big enough to show its sense through the looks' scatter
         ctx.call("hand-rotate", a)
         arm.wait()
         servo.rotations += 1
