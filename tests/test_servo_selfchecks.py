@@ -200,3 +200,62 @@ def test_reach_at_the_far_end_of_the_thesis_range_is_square_and_on_the_part(dist
     x, y, yaw = truth(sc, "b4")
     assert math.hypot(x - r.x, y - r.y) < 2.5, (r, (x, y, yaw))
     assert abs((yaw - r.yaw + 45.0) % 90.0 - 45.0) < 2.5, (r, (x, y, yaw))
+
+
+def _seed_802():
+    """The default cell, seed 802 (diagnosis range), after sinit: bathtub's first reach is b2's."""
+    from sim.cell import build
+
+    sc = build(default_cell(), 802)
+    ctx = Context(sc.devices)
+    ctx.call("sinit")
+    return sc, ctx
+
+
+def _hand_over_b2_seed_802():
+    """Seed 802 as reach's find-part sees it: the hand 2h above b2's nominal place, the camera 54° down, the
+    hand's shadow joining each open fingertip's changed region to the jaw's middle, where the closed
+    fingertips are."""
+    sc, ctx = _seed_802()
+    ctx.call("meeting")
+    sc.devices.hand.speed = SPEED
+    ctx.call("head-follow-hand-to", sc.devices.locations["b2.get"])
+    return sc, ctx
+
+
+def test_the_picture_without_fingers_never_shows_the_closed_fingertips():
+    """without_fingers replaces the open fingers by the closed picture, but only nearer an open finger's place
+    than the jaw's middle: at fdb0126 the shadow-joined region pasted the closed fingertips into the middle of
+    the picture, find-part took them for b2's top corner, and hand-move-down-close felt for a top face 80 mm
+    beyond the part ('no top face within 72 mm ... or 75 mm along the edge')."""
+    from somass.modules.single.hand import hand_pictures
+    from somass.modules.single.views import FINGER_CHANGE, FINGER_GROW, OPEN_SHARE, without_fingers
+    from somass.vision.motion import changed, subtract_pictures
+
+    sc, ctx = _hand_over_b2_seed_802()
+    tips, closed, opened = hand_pictures(ctx)
+    mx, my = (int(round(v)) for v in tips.mid)
+    box = (slice(my - 6, my + 7), slice(mx - 6, mx + 7))     # the closed fingertips, at the jaw's middle
+    assert int(closed[box].max()) - int(opened[box].max()) > 60      # they are there in the closed picture only
+    # the condition: the changed region of an open fingertip reaches the middle
+    moved = cv2.dilate(changed(subtract_pictures(closed, opened), FINGER_CHANGE, 1),
+                       np.ones((FINGER_GROW, FINGER_GROW), np.uint8))
+    _, labels = cv2.connectedComponents(moved, connectivity=8)
+    lx, ly = (int(round(v)) for v in tips.left.centroid)
+    assert (labels[box] == labels[ly, lx]).any()
+    out = without_fingers(tips, closed, opened)
+    assert np.array_equal(out[box], opened[box])
+    # and the open fingertips are gone: what is left there is the closed picture's
+    for b in (tips.left, tips.right):
+        x, y = (int(round(v)) for v in b.centroid)
+        assert int(out[y, x]) == int(closed[y, x])
+    assert 0.0 < OPEN_SHARE < 0.5
+
+
+def test_reach_with_the_shadow_joined_fingers_finds_the_part():
+    """The same view, through reach: the part, not the closed fingertips (truth read only to score)."""
+    sc, ctx = _seed_802()
+    r = reach_run(ctx, sc.devices.locations["b2.get"])
+    x, y, yaw = truth(sc, "b2")
+    assert math.hypot(x - r.x, y - r.y) < 2.0, (r, (x, y, yaw))
+    assert abs((yaw - r.yaw + 45.0) % 90.0 - 45.0) < 2.5, (r, (x, y, yaw))

@@ -24,6 +24,14 @@ WHITE_CHROMA = 28       #: a colourless pixel's channels differ by less than thi
 STEP_PX = 1.0
 FINGER_CHANGE = 12      #: grey levels of difference between the closed and open pictures that mark a finger
 FINGER_GROW = 5         #: pixels: the finger regions are dilated by this square, so no finger edge is left
+#: Of the fingertip line (0 at the open left tip, 1 at the open right one), the share next to each open tip
+#: whose changed pixels are taken from the closed picture: the pixels nearer where an open finger was than
+#: where the closed fingers are (the jaw's middle, 0.5).  The closed fingers' image lies within 0.31-0.69
+#: (their 8 mm thickness and, 30° off head-on, their 20 mm width, of a 68 mm span); an open one's within
+#: ±0.13 of its tip.  Without the split, a changed region joining an open tip to the middle (the hand's
+#: shadow, from 54° down: default cell seed 802, b2) pasted the closed fingertips into the picture, and
+#: find-part took them for the part.
+OPEN_SHARE = 0.25
 TRACK_MARGIN_MIN = 24   #: pixels: the least margin round both fingertips in the tracking window
 MIN_FIT_POINTS = 4      #: boundary points needed to re-aim a stepped edge by a line fit
 FIT_ACCURACY = 0.01     #: cv2.fitLine's radius and angle accuracy (its documented usual value)
@@ -131,17 +139,36 @@ def white(bgr: np.ndarray) -> np.ndarray:
 
 def without_fingers(tips: Tips, closed: np.ndarray, opened: np.ndarray) -> np.ndarray:
     """The picture with the fingers open, where the open fingers are replaced by what the closed-finger
-    picture shows there: neither finger hides the part (a steep view puts them over it, §4.7)."""
+    picture shows there: neither finger hides the part (a steep view puts them over it, §4.7).
+
+    Only the changed pixels nearer an open finger's place than the jaw's middle are replaced
+    (:data:`OPEN_SHARE`): where the closed fingers are, the open picture already shows what lies there."""
     moved = changed(subtract_pictures(closed, opened), FINGER_CHANGE, 1)
     moved = cv2.dilate(moved, np.ones((FINGER_GROW, FINGER_GROW), np.uint8))
     n, labels = cv2.connectedComponents(moved, connectivity=8)
     out = opened.copy()
-    for b in (tips.left, tips.right):
+    t = _along_tips(tips, labels.shape)
+    for b, near in ((tips.left, t < OPEN_SHARE), (tips.right, t > 1.0 - OPEN_SHARE)):
         x, y = (int(round(v)) for v in b.centroid)
         if 0 <= y < labels.shape[0] and 0 <= x < labels.shape[1] and labels[y, x] > 0:
-            region = labels == labels[y, x]
+            region = (labels == labels[y, x]) & near
             out[region] = closed[region]
     return out
+
+
+def _along_tips(tips: Tips, shape: tuple[int, ...]) -> np.ndarray:
+    """Each pixel's place along the open fingertip line: 0 at the left tip's centroid, 1 at the right's.
+
+    The fingers move along the jaw axis, whose image is that line, so this tells an open finger's pixels
+    (near 0 or 1) from the closed fingers' (near 0.5), whatever else changed between the two pictures.
+    """
+    u = tips.vector
+    n2 = float(u @ u)
+    if n2 <= 0.0:
+        return np.full(shape[:2], 0.5)
+    ys, xs = np.indices(shape[:2], dtype=float)
+    lx, ly = tips.left.centroid
+    return ((xs - lx) * u[0] + (ys - ly) * u[1]) / n2
 
 
 def track_window(tips: Tips, frame: tuple[int, int]) -> tuple[int, int, int, int]:
