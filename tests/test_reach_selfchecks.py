@@ -360,3 +360,22 @@ def test_on_a_longer_face_the_camera_says_which_cube():
     which cube the plan grasps, so it takes the camera's nearest (a cube off, in the face's grid)."""
     along, _, sc = _felt_along(13, "b6", 17.9, 90.0)
     assert abs(abs(along) - sc.world.parts["b6"].cube) < 0.5, along
+
+
+def test_a_hand_turned_near_45_degrees_looks_further_for_the_edge():
+    """Diagnosis seed 348 (the pyramid's ell, b2): the camera's edge left the hand 42° from the part, and
+    along the hand's x the face and the footprint's corner reach past the modelled 24 mm (half the cube's
+    diagonal, the corner of the 20 x 16 mm footprint): the fingers were still on the face there.  It looks
+    that much further, turns parallel and returns a point of the real edge."""
+    sc, _ = trial(default_cell(), 348, "b2")
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, "b2")
+    half = 0.5 * sc.world.parts["b2"].cube
+    px, py = sv.hand_axes(yaw)
+    seen = np.array([x, y]) - 3.0 * px - 2.3 * py          # where that run's camera put the far edge
+    ax = sv.hand_axes(yaw + 42.1)[0]
+    top = _hand_over(sc, "b2", seen - 5.0 * ax, yaw + 42.1)
+    edge, turned = ctx.call("hand-feel-parallel", top, ax, seen)
+    assert _quarter(sc.world.hand_pose.yaw - yaw) < 3.0
+    assert abs(turned) > 30.0
+    assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))

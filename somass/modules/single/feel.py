@@ -381,6 +381,7 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
     sign = 1.0 if float(np.asarray(outward, float) @ sv.hand_axes(hand.here().yaw)[0]) > 0 else -1.0
     middle = None           # the face's middle, felt only once the camera's edge proved turned
     turned, turns = 0.0, 0
+    reach = EDGE_REACH
     gripper.close()
     gripper.wait()
     try:
@@ -390,9 +391,19 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
             # the two touches either side of the camera's point, or of the face's middle once it is felt
             mid = base if middle is None else base + float((middle - base) @ ay) * ay
             try:
-                w1 = crossing(ctx, top, out, mid + SIDE * ay, "hand-feel-parallel", res=SIDE_RES)
+                w1 = crossing(ctx, top, out, mid + SIDE * ay, "hand-feel-parallel", res=SIDE_RES, reach=reach)
                 w2 = w1 + crossing(ctx, top, out, mid - SIDE * ay + w1 * out, "hand-feel-parallel",
                                    search=SIDE_SEARCH, res=SIDE_RES)
+            except StillOnTheFace:
+                if middle is not None or reach > EDGE_REACH:
+                    raise
+                # the hand turned near 45° from the face: along its x the face reaches past its side's line by
+                # up to half the diagonal, and the footprint's corner past its modelled half-width (diagnosis
+                # seed 348's ell in the pyramid, 42° off: still on the face 24 mm out); look that much further
+                shape = ctx.hand_shape
+                reach = (EDGE_REACH + (math.sqrt(2.0) - 1.0) * 0.5 * ctx.cube
+                         + math.hypot(0.5 * shape.finger_width, shape.finger_thickness) - 0.5 * shape.finger_width)
+                continue
             except OffTheFace:
                 if middle is not None:
                     raise
