@@ -379,3 +379,37 @@ def test_a_hand_turned_near_45_degrees_looks_further_for_the_edge():
     assert _quarter(sc.world.hand_pose.yaw - yaw) < 3.0
     assert abs(turned) > 30.0
     assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
+
+
+def test_a_hand_felt_parallel_at_a_corner_is_found_turned_by_the_faces_length():
+    """Sofa diagnosis seed 379's zed (b6): the hand 39° from the part, its two touches both read the top
+    bar's corner, so it felt parallel; the face's sides felt along the hand's y were 48 mm apart, not a whole
+    number of cubes.  It turns an eighth, feels again, and returns the real edge and the part's place."""
+    sc, _ = trial(default_cell(), 379, "b6")
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, "b6")
+    half = 0.5 * sc.world.parts["b6"].cube
+    px, py = sv.hand_axes(yaw)
+    seen = np.array([x, y]) + 15.5 * px + 15.5 * py          # the bar's corner, where that run's camera put it
+    ax = sv.hand_axes(yaw + 39.0)[0]
+    top = _hand_over(sc, "b6", seen - 10.0 * ax, yaw + 39.0)
+    edge, turned = ctx.call("hand-feel-parallel", top, ax, seen)
+    assert _quarter(sc.world.hand_pose.yaw - yaw) < 3.0
+    assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
+    d = np.asarray(edge, float) - (x, y)
+    assert min(abs(float(d @ px)), abs(float(d @ py))) < 1.0, d     # across from the grasped cube's middle
+
+
+def test_a_face_that_is_not_a_row_of_cubes_fails_by_name(monkeypatch):
+    """Still not a whole number of cubes after the eighth turn: a named failure, not a place passed on (no
+    face end near the cube's sides, and no length passes: the check made to fail every time)."""
+    monkeypatch.setattr(F, "ROW_TOL", -1.0)
+    monkeypatch.setattr(F, "_end", lambda *args: None)
+    sc, _ = trial(default_cell(), 5, "b3")
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, "b3")
+    ax = sv.hand_axes(yaw)[0]
+    top = _hand_over(sc, "b3", (x, y), yaw)
+    with pytest.raises(ModuleFailure) as exc:
+        ctx.call("hand-feel-parallel", top, ax, np.array([x, y]) + 15.0 * ax + 9.0 * sv.hand_axes(yaw)[1])
+    assert exc.value.module == "hand-feel-parallel" and "whole number of cubes" in str(exc.value)

@@ -59,6 +59,10 @@ ALONG_SEARCH = 4.0
 #: axis, and its single snap then keeps an error along this edge (bathtub diagnosis seeds 13, 45: the zed
 #: 1.5-2.2 mm off along it, and the next part, put 2 mm from it, landed on its cube)
 ALONG_TOL = EDGE_RES
+#: mm: the face's sides felt in PROBE_STEP steps are each within half a step, so a row of cubes felt along a
+#: parallel hand's y is a whole number of cubes long within a step; half a step more for the footprint's
+#: corner when the hand is up to PARALLEL_TOL off.  Further from it, the hand is not parallel (NotARow)
+ROW_TOL = 1.5 * PROBE_STEP
 
 
 def _move(ctx, dx: float, dy: float, dz: float) -> None:
@@ -272,6 +276,11 @@ class OffTheFace(ModuleFailure):
     for the face's middle instead (hand-feel-parallel)."""
 
 
+class NotARow(ModuleFailure):
+    """The top face's sides felt along the hand's y are not a whole number of cubes apart (:func:`_within_face`):
+    the hand is not parallel to the face's edges, whatever the two touches across the edge read."""
+
+
 class StillOnTheFace(ModuleFailure):
     """The closed fingers were still on the top face as far beyond the camera's edge as :func:`crossing` may
     look (its second failure): along the edge, a face longer than a cube does not end there (the zed's bar)."""
@@ -352,7 +361,9 @@ def crossing(ctx, top: float, outward: np.ndarray, base: np.ndarray, module: str
               "the fingers are still on the top face 24 mm beyond the edge the camera saw",
               "touched something well above the part's top",
               "the hand is still turned from the edge it feels after 6 turns",
-              "the fingers are not on the top face half a cube inside the edge they felt"),
+              "the fingers are not on the top face half a cube inside the edge they felt",
+              "the top face's sides along the felt edge are not a whole number of cubes apart, after an "
+              "eighth of a turn"),
     requires=("hand-empty",),
     knows=("threshold: the hand parallel to the felt edge within 2°", "size: the edge felt 9 mm either side of the middle",
            "size: the face's end looked for 4 mm either side of the grasped cube's side",
@@ -381,7 +392,7 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
     sign = 1.0 if float(np.asarray(outward, float) @ sv.hand_axes(hand.here().yaw)[0]) > 0 else -1.0
     middle = None           # the face's middle, felt only once the camera's edge proved turned
     turned, turns = 0.0, 0
-    reach = EDGE_REACH
+    reach, eighth = EDGE_REACH, False
     gripper.close()
     gripper.wait()
     try:
@@ -418,6 +429,23 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
             # the edge's point on the line through the camera's point, across the edge (reach's lateral place)
             base = felt + float((base - felt) @ ay) * ay
             if abs(angle) < PARALLEL_TOL:
+                # where along the edge: the touches so far fixed the part's place across the edge only; along
+                # it the place is still the camera's (or, turned, on another edge's line), so feel the face's end
+                try:
+                    base = _along_edge(ctx, top, base, out, ay)
+                except NotARow:
+                    if eighth:
+                        raise
+                    # both touches read one corner of the face (sofa diagnosis seed 379's zed, the hand 39° off
+                    # and felt parallel): the face is not a row of cubes along the hand's y.  An eighth of a
+                    # turn puts the hand within ~6° of the face's edges either way (a cube's face is square)
+                    eighth, middle = True, None
+                    ctx.call("hand-rotate", 45.0)
+                    hand.wait()
+                    turned += 45.0
+                    gripper.close()
+                    gripper.wait()
+                    continue
                 break
             if middle is None:
                 # a touch beyond the face's side reads its corner, not the edge: feel again from the middle
@@ -431,10 +459,6 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
             ctx.call("hand-rotate", angle)
             hand.wait()
             turned, turns = turned + angle, turns + 1
-        # where along the edge: the touches so far fixed the part's place across the edge only; along it the
-        # place is still the camera's (or, turned, on another edge's line), so feel the face's end
-        ax, ay = sv.hand_axes(hand.here().yaw)
-        base = _along_edge(ctx, top, base, sign * ax, ay)
     finally:
         _lift_and_open(ctx, top)
     return base, turned
@@ -474,6 +498,11 @@ def _within_face(ctx, top: float, edge: np.ndarray, out: np.ndarray, across: np.
                                                   "edge they felt")
     lo, hi = sides
     n = max(1, round((hi - lo) / ctx.cube))
+    # a side at feel_sides' reach was not found (the face goes on): no length to check then
+    cap = (math.floor(FEEL_REACH * ctx.cube / PROBE_STEP) + 0.5) * PROBE_STEP - ctx.hand_shape.finger_thickness
+    if max(-lo, hi) < cap - 1e-6 and abs(hi - lo - n * ctx.cube) > ROW_TOL:
+        raise NotARow("hand-feel-parallel", f"the top face's sides along the edge it felt are {hi - lo:.0f} mm "
+                                            "apart, not a whole number of cubes: the hand is turned from the part")
     if n == 1:
         at = 0.5 * (lo + hi)
     else:
