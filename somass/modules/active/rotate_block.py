@@ -436,7 +436,7 @@ def _turn_parallel(ctx, servo: BlockServo) -> float:
             if len(looks) >= 3 and abs(est) < SETTLED_DEG:
                 return total        # the readings scatter about parallel: as near as the looks can tell
             break
-        if not probed and 0 < turn < MAX_TURNS - 1 and ((ill and disagrees) or (near and not held_ok)):
+        if not probed and turn < MAX_TURNS - 1 and ((ill and disagrees and turn > 0) or (near and not held_ok)):
             probed, last, gain = True, None, 1.0
             a = _showing_turn(servo.held[cam].shape, held_ks or table_ks, sense)
         else:
