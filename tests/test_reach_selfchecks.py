@@ -413,3 +413,22 @@ def test_a_face_that_is_not_a_row_of_cubes_fails_by_name(monkeypatch):
     with pytest.raises(ModuleFailure) as exc:
         ctx.call("hand-feel-parallel", top, ax, np.array([x, y]) + 15.0 * ax + 9.0 * sv.hand_axes(yaw)[1])
     assert exc.value.module == "hand-feel-parallel" and "whole number of cubes" in str(exc.value)
+
+
+def test_touches_centred_off_the_grasped_cube_are_made_again_on_it():
+    """Sofa diagnosis seed 421's zed (b6): the camera's point near the bar's end, the hand 9° off; the touch
+    beyond the end read the bar's corner, so the pair felt parallel.  The face's end puts the cube's middle
+    14 mm along from where the pair was centred: it feels the pair again there, turns, and returns the place."""
+    sc, _ = trial(default_cell(), 421, "b6")
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, "b6")
+    half = 0.5 * sc.world.parts["b6"].cube
+    px, py = sv.hand_axes(yaw)
+    seen = np.array([x, y]) + 12.3 * px + 3.9 * py          # where that run's camera put the far edge
+    ax = sv.hand_axes(yaw + 80.9)[0]
+    top = _hand_over(sc, "b6", seen - 10.0 * ax, yaw + 80.9)
+    edge, turned = ctx.call("hand-feel-parallel", top, ax, seen)
+    assert _quarter(sc.world.hand_pose.yaw - yaw) < 3.0
+    assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
+    d = np.asarray(edge, float) - (x, y)
+    assert abs(float(d @ px)) < 1.0, d                      # across from the grasped cube's middle

@@ -392,7 +392,7 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
     sign = 1.0 if float(np.asarray(outward, float) @ sv.hand_axes(hand.here().yaw)[0]) > 0 else -1.0
     middle = None           # the face's middle, felt only once the camera's edge proved turned
     turned, turns = 0.0, 0
-    reach, eighth = EDGE_REACH, False
+    reach, eighth, recentred = EDGE_REACH, False, False
     gripper.close()
     gripper.wait()
     try:
@@ -432,7 +432,16 @@ def hand_feel_parallel(ctx, top: float, outward: np.ndarray, edge: np.ndarray) -
                 # where along the edge: the touches so far fixed the part's place across the edge only; along
                 # it the place is still the camera's (or, turned, on another edge's line), so feel the face's end
                 try:
-                    base = _along_edge(ctx, top, base, out, ay)
+                    along = _along_edge(ctx, top, base, out, ay)
+                    if not recentred and abs(float((along - mid) @ ay)) > ALONG_SEARCH:
+                        # the two touches were centred off the grasped cube, one maybe past the face's end,
+                        # reading its corner (sofa diagnosis seed 421's zed: 9° off read as parallel): feel
+                        # again centred on the cube's middle
+                        recentred, base, middle = True, along, along - 0.5 * ctx.cube * out
+                        gripper.close()
+                        gripper.wait()
+                        continue
+                    base = along
                 except NotARow:
                     if eighth:
                         raise
