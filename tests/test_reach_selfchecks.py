@@ -381,22 +381,29 @@ def test_a_hand_turned_near_45_degrees_looks_further_for_the_edge():
     assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
 
 
+def _felt_turned(seed: int, part: str, seen_at: tuple[float, float], off: float):
+    """hand-feel-parallel on the default cell's *seed*, the hand *off* degrees from *part* and the camera's
+    edge point *seen_at* (mm along the part's x, y from its middle); checks the hand ends square to the part
+    and the edge returned is the part's, and returns the edge's offset from the part's middle and its axes."""
+    sc, _ = trial(default_cell(), seed, part)
+    ctx = Context(sc.devices)
+    x, y, yaw = truth(sc, part)
+    half = 0.5 * sc.world.parts[part].cube
+    px, py = sv.hand_axes(yaw)
+    seen = np.array([x, y]) + seen_at[0] * px + seen_at[1] * py
+    ax = sv.hand_axes(yaw + off)[0]
+    top = _hand_over(sc, part, seen - 10.0 * ax, yaw + off)
+    edge, _ = ctx.call("hand-feel-parallel", top, ax, seen)
+    assert _quarter(sc.world.hand_pose.yaw - yaw) < 3.0
+    assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
+    return np.asarray(edge, float) - (x, y), (px, py)
+
+
 def test_a_hand_felt_parallel_at_a_corner_is_found_turned_by_the_faces_length():
     """Sofa diagnosis seed 379's zed (b6): the hand 39° from the part, its two touches both read the top
     bar's corner, so it felt parallel; the face's sides felt along the hand's y were 48 mm apart, not a whole
     number of cubes.  It turns an eighth, feels again, and returns the real edge and the part's place."""
-    sc, _ = trial(default_cell(), 379, "b6")
-    ctx = Context(sc.devices)
-    x, y, yaw = truth(sc, "b6")
-    half = 0.5 * sc.world.parts["b6"].cube
-    px, py = sv.hand_axes(yaw)
-    seen = np.array([x, y]) + 15.5 * px + 15.5 * py          # the bar's corner, where that run's camera put it
-    ax = sv.hand_axes(yaw + 39.0)[0]
-    top = _hand_over(sc, "b6", seen - 10.0 * ax, yaw + 39.0)
-    edge, turned = ctx.call("hand-feel-parallel", top, ax, seen)
-    assert _quarter(sc.world.hand_pose.yaw - yaw) < 3.0
-    assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
-    d = np.asarray(edge, float) - (x, y)
+    d, (px, py) = _felt_turned(379, "b6", (15.5, 15.5), 39.0)      # the bar's corner, where that run's camera put it
     assert min(abs(float(d @ px)), abs(float(d @ py))) < 1.0, d     # across from the grasped cube's middle
 
 
@@ -419,16 +426,5 @@ def test_touches_centred_off_the_grasped_cube_are_made_again_on_it():
     """Sofa diagnosis seed 421's zed (b6): the camera's point near the bar's end, the hand 9° off; the touch
     beyond the end read the bar's corner, so the pair felt parallel.  The face's end puts the cube's middle
     14 mm along from where the pair was centred: it feels the pair again there, turns, and returns the place."""
-    sc, _ = trial(default_cell(), 421, "b6")
-    ctx = Context(sc.devices)
-    x, y, yaw = truth(sc, "b6")
-    half = 0.5 * sc.world.parts["b6"].cube
-    px, py = sv.hand_axes(yaw)
-    seen = np.array([x, y]) + 12.3 * px + 3.9 * py          # where that run's camera put the far edge
-    ax = sv.hand_axes(yaw + 80.9)[0]
-    top = _hand_over(sc, "b6", seen - 10.0 * ax, yaw + 80.9)
-    edge, turned = ctx.call("hand-feel-parallel", top, ax, seen)
-    assert _quarter(sc.world.hand_pose.yaw - yaw) < 3.0
-    assert _off_edge(edge, (x, y), yaw, half) < 1.0, (edge, (x, y))
-    d = np.asarray(edge, float) - (x, y)
+    d, (px, py) = _felt_turned(421, "b6", (12.3, 3.9), 80.9)       # where that run's camera put the far edge
     assert abs(float(d @ px)) < 1.0, d                      # across from the grasped cube's middle

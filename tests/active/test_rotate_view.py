@@ -33,32 +33,22 @@ def test_a_block_seen_shallowly_is_lowered_to_be_turned_and_put_back(seed, monke
     w = t.cell.world
     seen: dict[str, list[float]] = {"before": [], "lowered": []}
     heights: list[float] = []
-    turn = rb._turn_parallel
 
-    def recording(ctx_, servo):
-        for cam in CAMERAS:
-            for name in ("held", "table"):
-                try:
-                    seen["lowered"].append((name, rb.rectified_yaw(getattr(servo, name)[cam].shape)[1]))
-                except ValueError:
-                    pass
-        heights.append(float(w.part_pose(w.held).position[2]))
-        return turn(ctx_, servo)
+    def recording(key, module):
+        """*module* (rb's), wrapped to note each block's k and the held block's height as it is called."""
+        def wrapped(ctx_, servo):
+            for cam in CAMERAS:
+                for name in ("held", "table"):
+                    try:
+                        seen[key].append((name, rb.rectified_yaw(getattr(servo, name)[cam].shape)[1]))
+                    except ValueError:
+                        pass
+            heights.append(float(w.part_pose(w.held).position[2]))
+            return module(ctx_, servo)
+        return wrapped
 
-    see = rb._see_well
-
-    def before(ctx_, servo):
-        for cam in CAMERAS:
-            for name in ("held", "table"):
-                try:
-                    seen["before"].append((name, rb.rectified_yaw(getattr(servo, name)[cam].shape)[1]))
-                except ValueError:
-                    pass
-        heights.append(float(w.part_pose(w.held).position[2]))
-        return see(ctx_, servo)
-
-    monkeypatch.setattr(rb, "_turn_parallel", recording)
-    monkeypatch.setattr(rb, "_see_well", before)
+    monkeypatch.setattr(rb, "_turn_parallel", recording("lowered", rb._turn_parallel))
+    monkeypatch.setattr(rb, "_see_well", recording("before", rb._see_well))
     ctx.call("align-blocks")
     k_held = [k for n, k in seen["before"] if n == "held"]
     k_table = [k for n, k in seen["before"] if n == "table"]
