@@ -329,16 +329,19 @@ def _see_well(ctx, servo: BlockServo) -> float:
     dz = _lowering(servo)
     if dz < MIN_LOWER:
         return 0.0
-    move = np.array([0.0, 0.0, -dz])
-    ctx.call("hand-move-motors", *move)
-    servo.moves += 1
-    ctx.call("track-blocks", servo, servo.cal.full @ move)
+    _raise(ctx, servo, -dz)
     if _apart(servo):
         return dz
-    ctx.call("hand-move-motors", *(-move))
-    servo.moves += 1
-    ctx.call("track-blocks", servo, servo.cal.full @ -move)
+    _raise(ctx, servo, dz)
     return 0.0
+
+
+def _raise(ctx, servo: BlockServo, dz: float) -> None:
+    """Move the held block up by *dz* m3 units (down if negative) and track both blocks where J expects them."""
+    move = np.array([0.0, 0.0, dz])
+    ctx.call("hand-move-motors", *move)
+    servo.moves += 1
+    ctx.call("track-blocks", servo, servo.cal.full @ move if servo.cal is not None else None)
 
 
 @behaviour(
@@ -364,10 +367,7 @@ def hand_with_block_rotate_to_parallel(ctx, servo: BlockServo) -> float:
     if lowered:
         # back up where it was: the side view (view-gap) is found with the held block well above the other
         # (diagnosis seed 424: left 46 mm above it, 14 mm across, the raised head saw the two merged)
-        move = np.array([0.0, 0.0, lowered])
-        ctx.call("hand-move-motors", *move)
-        servo.moves += 1
-        ctx.call("track-blocks", servo, servo.cal.full @ move if servo.cal is not None else None)
+        _raise(ctx, servo, lowered)
     return total
 
 
