@@ -10,6 +10,7 @@ half of SOMASS's real failures (thesis §7.2).
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -81,19 +82,15 @@ def _centroid(poly: np.ndarray) -> np.ndarray:
 
 #: mm added to bounding circles before they rule an overlap out (far above float32 rounding, far below a cube)
 CLEAR = 1.0
-#: reach()'s results per (cells, cube)
-_REACHES: dict[tuple, float] = {}
-
-
 def reach(p: Part) -> float:
     """The radius round (p.x, p.y) that holds every cube's footprint of *p* (its cells' offsets, turned by any yaw)."""
-    key = (p.cells if isinstance(p.cells, tuple) else tuple(p.cells), p.cube)
-    r = _REACHES.get(key)
-    if r is None:
-        if len(_REACHES) > 4096:
-            _REACHES.clear()
-        r = _REACHES[key] = max(math.hypot(i, j) for i, j, _ in p.cells) * p.cube + p.cube * math.sqrt(0.5)
-    return r
+    return _reach(p.cells if isinstance(p.cells, tuple) else tuple(p.cells), p.cube)
+
+
+@functools.lru_cache(maxsize=4096)
+def _reach(cells: tuple, cube: float) -> float:
+    """reach() per shape: asked for every part at every settle, made once."""
+    return max(math.hypot(i, j) for i, j, _ in cells) * cube + cube * math.sqrt(0.5)
 
 
 def settle(part: Part, others: list[Part], surfaces: list[Surface]) -> Settled:
